@@ -13,9 +13,12 @@
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "sil/experiment/flight_log.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
+#include "sil/plant/vehicle_simulation.hpp"
 
 namespace sil {
 namespace {
+
+constexpr double kTick_s = 0.001;
 
 template <typename T>
 fc::FlightControllerConfig<T> controller_config(const FlightSpec& spec) {
@@ -76,22 +79,22 @@ RunSummary fly_as(const FlightSpec& spec) {
     failed.finite = false;
     return failed;
   }
-  QuadrotorPlant plant(PlantParams::paper_perturbed(), spec.disturbances, spec.plant_step_s);
-  plant.reset(QuadrotorPlant::paper_initial_state(), 0.0);
+  VehicleSimulation vehicle(spec.scenario, QuadrotorPlant::paper_initial_state(), kTick_s, spec.plant_step_s);
 
   const fc::HelixTrajectory<T> helix_for_controller{};
   const fc::HelixTrajectory<double> helix_truth{};
   const EnvelopeSpec envelope = envelope_of(spec);
-  RunMetrics metrics(envelope, kWindowStart_s, kWindowEnd_s);
+  RunMetrics metrics(envelope, kWindowStart_s, kWindowEnd_s, spec.duration_s - kFinalWindowLength_s,
+                     spec.duration_s, spec.tilt_limit_deg);
   FlightLog log(spec.csv_path, spec.log_every_ticks);
   CanCodecLink<T> codec(spec.classic_state_codec);
 
-  const double dt_s = 0.001;
-  const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / dt_s));
+  const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / kTick_s));
   for (std::uint64_t k = 0; k <= ticks; ++k) {
-    const double t_s = static_cast<double>(k) * dt_s;
-    const fc::VehicleState<double> truth = plant.state();
-    const fc::VehicleState<T> measured = spec.through_can_codec ? codec.state(truth, k) : fc::cast_state<T>(truth);
+    const double t_s = static_cast<double>(k) * kTick_s;
+    const fc::VehicleState<double> truth = vehicle.truth();
+    const fc::VehicleState<double> sensed = vehicle.measure();
+    const fc::VehicleState<T> measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
     const fc::RotorCommand<T> command = controller->tick(measured, helix_for_controller.sample(static_cast<T>(t_s)));
 
     fc::RotorCommand<double> applied;
@@ -106,12 +109,14 @@ RunSummary fly_as(const FlightSpec& spec) {
     std::array<double, 3> error{};
     for (std::size_t i = 0; i < 3; ++i) error[i] = truth.position_m[i] - ref.position_m[static_cast<int>(i)];
     metrics.add_sample(t_s, error, truth.euler_rad, speeds);
-    log.add(k, t_s, truth, ref, envelope, controller->status(), speeds, plant.disturbance_force_N());
+    log.add(k, t_s, truth, ref, envelope, controller->status(), speeds, vehicle.total_disturbance_force_N());
     if (k == ticks) break;
-    plant.set_rotor_speeds(applied);
-    plant.advance(dt_s);
+    vehicle.step(applied);
   }
   RunSummary summary = metrics.summary();
+  const fc::FlightControllerStatus<T>& status = controller->status();
+  summary.limit_counts = {status.tilt_limited_count, status.thrust_limited_count, status.envelope_clamp_count,
+                          status.mixer_saturation_count};
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

@@ -18,5 +18,7 @@ EnvelopeSpec envelope_of(const FlightSpec& spec);
 /// Window of the paper's zoomed figure, where the +-0.01 m band is judged.
 inline constexpr double kWindowStart_s = 18.0;
 inline constexpr double kWindowEnd_s = 22.0;
+/// The second judging window: the last 10 s of the flight, whatever its reference.
+inline constexpr double kFinalWindowLength_s = 10.0;
 
 }  // namespace sil

@@ -7,14 +7,19 @@
 
 #include "firmware/app/flight_controller_config.hpp"
 #include "sil/plant/disturbances.hpp"
+#include "sil/plant/vehicle_scenario.hpp"
 
 namespace sil {
 
 enum class Precision { kDouble, kFloat };
 enum class EnvelopeChoice { kPaper, kFeasible };
+/// Which configuration of the four laws flies: the paper's, or the flight configuration
+/// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 20).
+enum class ControllerProfile { kPaper, kFlight };
 
 inline const char* precision_name(Precision p) { return p == Precision::kDouble ? "double" : "float"; }
 inline const char* envelope_name(EnvelopeChoice e) { return e == EnvelopeChoice::kPaper ? "paper" : "feasible"; }
+inline const char* profile_name(ControllerProfile p) { return p == ControllerProfile::kPaper ? "paper" : "flight"; }
 
 struct FlightSpec {
   fc::PositionLawKind controller = fc::PositionLawKind::kPpcNdicHdo;
@@ -24,7 +29,10 @@ struct FlightSpec {
   double duration_s = 30.0;
   double tilt_limit_deg = 45.0;
   double plant_step_s = 0.25e-3;
-  DisturbanceConfig disturbances{};
+  ControllerProfile profile = ControllerProfile::kPaper;
+  /// The vehicle, its rotors, disturbances, wind, sensing, faults and initial offset; the
+  /// default is the paper's experiment.
+  VehicleScenario scenario{};
   int log_every_ticks = 5;         ///< CSV decimation (1 = every 1 kHz tick); 0 = no CSV.
   /// Pass the state and the rotor commands through the CAN protocol's encoders and
   /// decoders, as the SIL does (quantisation included, no bus): the in-process twin of

@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
             env == sil::EnvelopeChoice::kPaper ? std::array<double, 3>{paper_h[0], paper_h[1], paper_h[2]} : o.feasible_h;
         r.spec.duration_s = o.duration_s;
         r.spec.tilt_limit_deg = o.tilt_limit_deg;
-        r.spec.disturbances.torque_reading = o.torque_reading;
+        r.spec.scenario.disturbances.torque_reading = o.torque_reading;
         r.spec.log_every_ticks = o.log_every;
         r.spec.through_can_codec = o.through_can_codec;
         r.spec.classic_state_codec = o.classic_state_codec;

@@ -17,14 +17,34 @@ struct EnvelopeSpec {
   double rho_m(std::size_t axis, double t_s) const;
 };
 
+/// Controller ticks with a limit active (FlightControllerStatus counters at the end).
+struct LimitCounts {
+  std::uint32_t tilt_limited = 0;
+  std::uint32_t lift_limited = 0;
+  std::uint32_t envelope_clamped = 0;
+  std::uint32_t mixer_saturated = 0;
+};
+
+/// A run "tumbled" if its true tilt passed 90 deg or its error 5 m at any time.
+inline constexpr double kTumbleTilt_deg = 90.0;
+inline constexpr double kTumbleError_m = 5.0;
+
 struct RunSummary {
+  /// max |e| per axis inside the paper's 18-22 s window; absent if the run did not reach it.
+  std::optional<std::array<double, 3>> window_err_m;
+  /// max |e| per axis inside the last 10 s of the flight; absent for a shorter flight.
+  std::optional<std::array<double, 3>> final_window_err_m;
   std::array<double, 3> max_abs_err_window_m{};
   std::array<double, 3> rms_err_m{};
   std::uint64_t envelope_violations = 0;
   std::array<std::optional<double>, 3> first_violation_s{};
   std::array<double, 3> max_err_over_rho{};
   bool finite = true;
-  double max_tilt_deg = 0.0;
+  double max_tilt_deg = 0.0;  ///< the TRUE tilt (plant attitude), not the command
+  bool tumbled = false;
+  std::optional<double> first_tumble_s;
+  std::uint64_t true_tilt_over_limit_ticks = 0;  ///< ticks with the true tilt beyond the tilt limit
+  LimitCounts limit_counts{};
   double rotor_speed_min_rad_s = 0.0;
   double rotor_speed_max_rad_s = 0.0;
   double wall_time_s = 0.0;
@@ -33,7 +53,8 @@ struct RunSummary {
 
 class RunMetrics {
  public:
-  RunMetrics(const EnvelopeSpec& envelope, double window_start_s, double window_end_s);
+  RunMetrics(const EnvelopeSpec& envelope, double window_start_s, double window_end_s,
+             double final_window_start_s = -1.0, double final_window_end_s = -1.0, double tilt_limit_deg = 45.0);
 
   /// One 1 kHz sample: true position error, attitude and the commanded rotor speeds.
   void add_sample(double t_s, const std::array<double, 3>& error_m, const std::array<double, 3>& euler_rad,
@@ -45,6 +66,10 @@ class RunMetrics {
   EnvelopeSpec envelope_;
   double window_start_s_;
   double window_end_s_;
+  double final_window_start_s_;
+  double final_window_end_s_;
+  double tilt_limit_deg_;
+  std::array<double, 3> final_window_max_{};
   RunSummary s_{};
   std::array<double, 3> sum_sq_{};
   std::uint64_t samples_ = 0;

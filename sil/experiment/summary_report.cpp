@@ -66,7 +66,7 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
     std::fprintf(f, ", \"tilt_limit_deg\": %.3g, \"through_can_codec\": %s, \"state_codec\": \"%s\", \"torque_reading\": \"%s\",\n   \"max_abs_err_window_m\": ",
                  r.spec.tilt_limit_deg, r.spec.through_can_codec ? "true" : "false",
                  !r.spec.through_can_codec ? "none" : r.spec.classic_state_codec ? "classic" : "fd",
-                 r.spec.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
+                 r.spec.scenario.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
                                                                                          : "angular-acceleration");
     put_array(f, s.max_abs_err_window_m);
     std::fprintf(f, ", \"rms_err_m\": ");

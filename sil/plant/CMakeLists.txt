@@ -4,6 +4,9 @@
 add_library(sil_plant STATIC
   disturbances.cpp
   quadrotor_plant.cpp
+  sensor_model.cpp
+  vehicle_simulation.cpp
+  wind_model.cpp
 )
 # Users write #include "sil/plant/quadrotor_plant.hpp": the repository root is the include dir.
 target_include_directories(sil_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)

@@ -11,7 +11,7 @@ std::array<double, 3> disturbance_force_N(const DisturbanceConfig& config, doubl
     return force;
   }
   // Paper, "Simulation Setup": F_d = (-1.6, 1.6, -0.8) sin(0.3 pi t), in N.
-  const double s = std::sin(kForceDisturbanceFrequency_rad_s * time_s);
+  const double s = std::sin(config.force_frequency_scale * kForceDisturbanceFrequency_rad_s * time_s);
   for (std::size_t i = 0; i < 3; ++i) {
     force[i] = config.force_scale * kForceDisturbanceAmplitude_N[i] * s;
   }
@@ -27,7 +27,7 @@ std::array<double, 3> disturbance_torque_term(const DisturbanceConfig& config,
   }
   // Paper, "Simulation Setup": tau_d = (-Ix, -Iy, -2 Iz) sin(0.2 pi t), with the plant's
   // own (perturbed) inertias.
-  const double s = std::sin(kTorqueDisturbanceFrequency_rad_s * time_s);
+  const double s = std::sin(config.torque_frequency_scale * kTorqueDisturbanceFrequency_rad_s * time_s);
   for (std::size_t i = 0; i < 3; ++i) {
     term[i] = config.torque_scale * kTorqueDisturbancePerInertia[i] * inertia_kg_m2[i] * s;
   }

@@ -30,6 +30,10 @@ struct DisturbanceConfig {
   TorqueDisturbanceReading torque_reading = TorqueDisturbanceReading::kTorque;
   double force_scale = 1.0;   ///< multiplies F_d (dimensionless)
   double torque_scale = 1.0;  ///< multiplies tau_d (dimensionless)
+  /// Multiply the disturbances' angular frequencies (0.3 pi and 0.2 pi rad/s): 1 is the
+  /// paper and the HDO's design point; other values judge the observer off its design.
+  double force_frequency_scale = 1.0;
+  double torque_frequency_scale = 1.0;
 };
 
 /// Amplitudes and angular frequencies of the paper's disturbance signals.

@@ -21,6 +21,10 @@ struct PlantParams {
   double arm_length_m = 0.0;               ///< r: rotor centre to centre of mass, Eq. 1
   double gravity_m_s2 = 0.0;               ///< g, acting along +z (z points down)
   double rotor_speed_max_rad_s = 0.0;      ///< commands are clamped to [0, this]
+  // Effects the paper leaves out (docs/plant-realism.md); zero is the paper's ideal rotor.
+  double rotor_time_constant_s = 0.0;      ///< first-order lag of each rotor's speed (0: ideal)
+  double rotor_accel_limit_rad_s2 = 0.0;   ///< |d omega/dt| bound of each rotor (0: unbounded)
+  double lift_decay_per_s = 0.0;           ///< C_L(t) = C_L (1 - this t): battery sag (>= 0)
 
   /// The paper's perturbed column (what the plant simulates) plus the project constants.
   static constexpr PlantParams paper_perturbed() {

@@ -34,9 +34,10 @@ static_assert(QuadrotorPlant::kStateSize == 12);
 struct RotorLoads {
   double lift_N = 0.0;
   Eigen::Vector3d torque_N_m = Eigen::Vector3d::Zero();  // tau_phi, tau_theta, tau_psi
+  std::array<double, 3> external_force_N{};               // wind, held like the rotors
 };
 
-RotorLoads rotor_loads(const PlantParams& p, const fc::RotorCommand<double>& command) {
+RotorLoads rotor_loads(const PlantParams& p, double lift_coeff_N_s2, const fc::RotorCommand<double>& command) {
   const auto& w = command.rotor_speed_rad_s;
   const double w1 = w[0] * w[0];
   const double w2 = w[1] * w[1];
@@ -44,14 +45,15 @@ RotorLoads rotor_loads(const PlantParams& p, const fc::RotorCommand<double>& com
   const double w4 = w[3] * w[3];
   RotorLoads loads;
   // Eq. 1: Y_L = C_L (w1^2 + w2^2 + w3^2 + w4^2), along -Z_b (the body z axis points down).
-  loads.lift_N = p.lift_coeff_N_s2 * (w1 + w2 + w3 + w4);
+  loads.lift_N = lift_coeff_N_s2 * (w1 + w2 + w3 + w4);
   // Eq. 1: tau_phi = r C_L (w2^2 - w4^2): rotors 2 and 4 sit on the body y axis.
-  loads.torque_N_m.x() = p.arm_length_m * p.lift_coeff_N_s2 * (w2 - w4);
+  loads.torque_N_m.x() = p.arm_length_m * lift_coeff_N_s2 * (w2 - w4);
   // Eq. 1: tau_theta = r C_L (-w1^2 + w3^2): rotors 1 and 3 sit on the body x axis.
-  loads.torque_N_m.y() = p.arm_length_m * p.lift_coeff_N_s2 * (w3 - w1);
+  loads.torque_N_m.y() = p.arm_length_m * lift_coeff_N_s2 * (w3 - w1);
   // Eq. 1: tau_psi = b (w1^2 - w2^2 + w3^2 - w4^2): rotors 1, 3 and 2, 4 spin in opposite
-  // directions, so their reaction torques have opposite signs.
-  loads.torque_N_m.z() = p.yaw_torque_coeff_N_m_s2 * (w1 - w2 + w3 - w4);
+  // directions, so their reaction torques have opposite signs. Battery sag lowers the
+  // rotors' speed for a given command alike, so b decays with C_L.
+  loads.torque_N_m.z() = p.yaw_torque_coeff_N_m_s2 * (lift_coeff_N_s2 / p.lift_coeff_N_s2) * (w1 - w2 + w3 - w4);
   return loads;
 }
 
@@ -79,12 +81,12 @@ Eigen::Vector3d translational_acceleration(const PlantParams& p, const Disturban
   // The bracketed factors are the third column of R = Rz(psi) Ry(theta) Rx(phi), i.e. the
   // body z axis in the inertial frame; the lift pushes against it.
   a.x() = -lift_per_mass * (c_phi * s_theta * c_psi + s_phi * s_psi) -
-          eta_per_mass * x(kVel + 0) + f_d[0] / m;
+          eta_per_mass * x(kVel + 0) + (f_d[0] + loads.external_force_N[0]) / m;
   a.y() = -lift_per_mass * (c_phi * s_theta * s_psi - s_phi * c_psi) -
-          eta_per_mass * x(kVel + 1) + f_d[1] / m;
+          eta_per_mass * x(kVel + 1) + (f_d[1] + loads.external_force_N[1]) / m;
   // z points down, so gravity enters with + sign.
   a.z() = -lift_per_mass * c_phi * c_theta + p.gravity_m_s2 - eta_per_mass * x(kVel + 2) +
-          f_d[2] / m;
+          (f_d[2] + loads.external_force_N[2]) / m;
   return a;
 }
 
@@ -153,7 +155,10 @@ QuadrotorPlant::QuadrotorPlant(const PlantParams& params, const DisturbanceConfi
       !positive_finite(params.rotor_speed_max_rad_s) || !positive_finite(max_step_s) ||
       !std::isfinite(params.drag_coeff_kg_s) || params.drag_coeff_kg_s < 0.0 ||
       !std::isfinite(params.yaw_torque_coeff_N_m_s2) || !std::isfinite(params.arm_length_m) ||
-      !std::isfinite(params.gravity_m_s2)) {
+      !std::isfinite(params.gravity_m_s2) || !std::isfinite(params.rotor_time_constant_s) ||
+      params.rotor_time_constant_s < 0.0 || !std::isfinite(params.rotor_accel_limit_rad_s2) ||
+      params.rotor_accel_limit_rad_s2 < 0.0 || !std::isfinite(params.lift_decay_per_s) ||
+      params.lift_decay_per_s < 0.0) {
     fail_invalid_argument("QuadrotorPlant: non-physical parameters or step");
   }
   reset(fc::VehicleState<double>{}, 0.0);
@@ -168,6 +173,8 @@ void QuadrotorPlant::reset(const fc::VehicleState<double>& initial, double time_
   }
   time_s_ = time_s;
   applied_ = fc::RotorCommand<double>{};  // rotors stopped until the first command
+  rotor_speed_ = applied_;
+  external_force_N_ = {};
   rejected_count_ = 0;
   clamped_count_ = 0;
 }
@@ -189,6 +196,38 @@ void QuadrotorPlant::set_rotor_speeds(const fc::RotorCommand<double>& command) {
     }
     applied_.rotor_speed_rad_s[i] = applied;
   }
+  if (!has_rotor_dynamics()) rotor_speed_ = applied_;
+}
+
+void QuadrotorPlant::set_external_force_N(const std::array<double, 3>& force_N) {
+  for (std::size_t i = 0; i < 3; ++i) external_force_N_[i] = std::isfinite(force_N[i]) ? force_N[i] : 0.0;
+}
+
+void QuadrotorPlant::apply_velocity_change(const std::array<double, 3>& delta_v_m_s) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::isfinite(delta_v_m_s[i])) x_[3 + i] += delta_v_m_s[i];
+  }
+}
+
+bool QuadrotorPlant::has_rotor_dynamics() const {
+  return params_.rotor_time_constant_s > 0.0 || params_.rotor_accel_limit_rad_s2 > 0.0;
+}
+
+double QuadrotorPlant::lift_coeff_at(double time_s) const {
+  // Linear sag, floored so a long run with a large rate never reverses the lift.
+  const double factor = std::max(0.05, 1.0 - params_.lift_decay_per_s * time_s);
+  return params_.lift_decay_per_s > 0.0 ? params_.lift_coeff_N_s2 * factor : params_.lift_coeff_N_s2;
+}
+
+void QuadrotorPlant::advance_rotors(double h_s) {
+  // Exact discretisation of w' = (w_cmd - w) / T over h, then the acceleration bound.
+  const double blend = params_.rotor_time_constant_s > 0.0 ? 1.0 - std::exp(-h_s / params_.rotor_time_constant_s) : 1.0;
+  const double max_change = params_.rotor_accel_limit_rad_s2 > 0.0 ? params_.rotor_accel_limit_rad_s2 * h_s : 0.0;
+  for (std::size_t i = 0; i < fc::kRotorCount; ++i) {
+    double change = blend * (applied_.rotor_speed_rad_s[i] - rotor_speed_.rotor_speed_rad_s[i]);
+    if (max_change > 0.0) change = std::clamp(change, -max_change, max_change);
+    rotor_speed_.rotor_speed_rad_s[i] += change;
+  }
 }
 
 void QuadrotorPlant::advance(double duration_s) {
@@ -205,13 +244,22 @@ void QuadrotorPlant::advance(double duration_s) {
   const auto steps = static_cast<std::size_t>(steps_real);
   const double h = duration_s / steps_real;
 
-  // Zero-order hold: the rotor loads are constant over the whole advance.
-  const RotorLoads loads = rotor_loads(params_, applied_);
+  // Zero-order hold: for ideal rotors the loads are constant over the whole advance; lagged
+  // rotors move by one exact first-order step per RK4 step and hold over it (the step,
+  // 0.25 ms, is far below any motor's time constant).
+  const bool dynamic = has_rotor_dynamics() || params_.lift_decay_per_s > 0.0;
+  RotorLoads loads = rotor_loads(params_, lift_coeff_at(time_s_), rotor_speed_);
+  loads.external_force_N = external_force_N_;
   Eigen::Map<StateVector> x(x_.data());
   const double t0 = time_s_;
   for (std::size_t k = 0; k < steps; ++k) {
     // Time from the start rather than accumulated, so no drift builds up over many steps.
     const double t = t0 + static_cast<double>(k) * h;
+    if (dynamic) {
+      if (has_rotor_dynamics()) advance_rotors(h);
+      loads = rotor_loads(params_, lift_coeff_at(t + 0.5 * h), rotor_speed_);
+      loads.external_force_N = external_force_N_;
+    }
     // Classic RK4 (Butcher tableau 0, 1/2, 1/2, 1; weights 1/6, 1/3, 1/3, 1/6).
     const StateVector k1 = derivative(params_, disturbances_, loads, t, x);
     const StateVector k2 =
@@ -240,6 +288,10 @@ double QuadrotorPlant::time_s() const { return time_s_; }
 
 fc::RotorCommand<double> QuadrotorPlant::applied_rotor_speeds() const { return applied_; }
 
+fc::RotorCommand<double> QuadrotorPlant::rotor_speeds() const { return rotor_speed_; }
+
+double QuadrotorPlant::lift_coeff_N_s2() const { return lift_coeff_at(time_s_); }
+
 std::size_t QuadrotorPlant::rejected_command_count() const { return rejected_count_; }
 
 std::size_t QuadrotorPlant::clamped_command_count() const { return clamped_count_; }
@@ -259,8 +311,9 @@ std::array<double, 3> QuadrotorPlant::disturbance_angular_acceleration_rad_s2() 
 
 std::array<double, 3> QuadrotorPlant::acceleration_m_s2() const {
   const Eigen::Map<const StateVector> x(x_.data());
-  const Eigen::Vector3d a = translational_acceleration(
-      params_, disturbances_, rotor_loads(params_, applied_), time_s_, x);
+  RotorLoads loads = rotor_loads(params_, lift_coeff_at(time_s_), rotor_speed_);
+  loads.external_force_N = external_force_N_;
+  const Eigen::Vector3d a = translational_acceleration(params_, disturbances_, loads, time_s_, x);
   return {a.x(), a.y(), a.z()};
 }
 

@@ -8,7 +8,8 @@
 //    rotation R = Rz(psi) Ry(theta) Rx(phi); angles are integrated as they are, never wrapped;
 //  - body rates (omega_x, omega_y, omega_z) in rad/s about the body axes;
 //  - rotor speeds w1..w4 in rad/s, numbered as in the paper's Eq. 1; rotors are ideal
-//    (speed = command), as in the paper;
+//    (speed = command), as in the paper, unless the parameters give them a first-order lag
+//    and an acceleration limit (docs/plant-realism.md);
 //  - time in s; forces in N; torques in N m, body axes.
 //
 // The plant shares no code with the controller: it sees only the plain structs of
@@ -41,6 +42,14 @@ class QuadrotorPlant {
   /// a NaN entry is treated as 0 (rotor stopped) and counted in rejected_command_count().
   void set_rotor_speeds(const fc::RotorCommand<double>& command);
 
+  /// An external force (N, inertial frame: wind) held from now until the next call, added
+  /// to the paper's F_d. Non-finite entries are treated as 0.
+  void set_external_force_N(const std::array<double, 3>& force_N);
+
+  /// Adds delta_v to the vehicle's velocity at once (a collision or a gust front: the
+  /// "kick" fault of docs/plant-realism.md).
+  void apply_velocity_change(const std::array<double, 3>& delta_v_m_s);
+
   /// Integrates over duration_s (>= 0) with classic RK4, in equal steps no larger than
   /// max_step_s. Throws std::invalid_argument for a negative or non-finite duration.
   void advance(double duration_s);
@@ -48,8 +57,13 @@ class QuadrotorPlant {
   fc::VehicleState<double> state() const;
   double time_s() const;
 
-  /// The rotor speeds actually applied (after clamping and NaN rejection), rad/s.
+  /// The rotor speeds commanded (after clamping and NaN rejection), rad/s.
   fc::RotorCommand<double> applied_rotor_speeds() const;
+  /// The rotors' actual speeds now, rad/s: the command itself for ideal rotors, the lagged
+  /// speeds otherwise.
+  fc::RotorCommand<double> rotor_speeds() const;
+  /// The lift coefficient in effect now (decays with lift_decay_per_s), N s^2.
+  double lift_coeff_N_s2() const;
   /// Number of NaN rotor-speed entries received since construction / reset.
   std::size_t rejected_command_count() const;
   /// Number of non-NaN entries outside [0, rotor_speed_max_rad_s] (including +-inf) that
@@ -79,6 +93,10 @@ class QuadrotorPlant {
   static constexpr std::size_t kStateSize = 12;
 
  private:
+  bool has_rotor_dynamics() const;
+  double lift_coeff_at(double time_s) const;
+  void advance_rotors(double h_s);
+
   PlantParams params_;
   DisturbanceConfig disturbances_;
   double max_step_s_;
@@ -86,6 +104,8 @@ class QuadrotorPlant {
   std::array<double, kStateSize> x_{};  // packed as documented at kStateSize
   double time_s_ = 0.0;
   fc::RotorCommand<double> applied_{};
+  fc::RotorCommand<double> rotor_speed_{};  // actual speeds (== applied_ for ideal rotors)
+  std::array<double, 3> external_force_N_{};
   std::size_t rejected_count_ = 0;
   std::size_t clamped_count_ = 0;
 };

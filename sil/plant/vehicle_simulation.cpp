@@ -1,0 +1,84 @@
+#include "sil/plant/vehicle_simulation.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace sil {
+
+PlantParams VehicleScenario::plant_params() const {
+  PlantParams p = PlantParams::paper_perturbed();
+  p.mass_kg *= scales.mass;
+  for (std::size_t i = 0; i < 3; ++i) p.inertia_kg_m2[i] *= scales.inertia[i];
+  p.lift_coeff_N_s2 *= scales.lift_coeff;
+  p.yaw_torque_coeff_N_m_s2 *= scales.yaw_coeff;
+  p.drag_coeff_kg_s *= scales.drag;
+  p.rotor_time_constant_s = rotor_time_constant_s;
+  p.rotor_accel_limit_rad_s2 = rotor_accel_limit_rad_s2;
+  p.lift_decay_per_s = lift_decay_per_s;
+  return p;
+}
+
+namespace {
+// Independent streams for the sensing chain and the wind: changing one effect does not
+// reshuffle the other's draws.
+constexpr std::uint64_t kSensorStream = 0x5E5501ULL;
+constexpr std::uint64_t kWindStream = 0x3A1D02ULL;
+}  // namespace
+
+VehicleSimulation::VehicleSimulation(const VehicleScenario& scenario, const fc::VehicleState<double>& start,
+                                     double tick_s, double plant_step_s)
+    : scenario_(scenario),
+      plant_(scenario.plant_params(), scenario.disturbances, plant_step_s),
+      wind_(scenario.wind, scenario.seed * 0x9E3779B97F4A7C15ULL + kWindStream, tick_s),
+      sensors_(scenario.sensors, scenario.seed * 0x9E3779B97F4A7C15ULL + kSensorStream, tick_s),
+      tick_s_(tick_s) {
+  fc::VehicleState<double> initial = start;
+  for (std::size_t i = 0; i < 3; ++i) {
+    initial.position_m[i] += scenario.initial_offset_m[i];
+    initial.velocity_m_s[i] += scenario.initial_velocity_m_s[i];
+  }
+  plant_.reset(initial, 0.0);
+}
+
+bool VehicleSimulation::at(double event_s) const {
+  if (event_s < 0.0) return false;
+  const double t = static_cast<double>(tick_) * tick_s_;
+  return t >= event_s - 0.5 * tick_s_ && t < event_s + 0.5 * tick_s_;
+}
+
+fc::VehicleState<double> VehicleSimulation::measure() {
+  fc::VehicleState<double> m = sensors_.measure(plant_.state());
+  const FaultSchedule& f = scenario_.faults;
+  const double t = static_cast<double>(tick_) * tick_s_;
+  if (at(f.glitch_time_s)) {
+    for (std::size_t i = 0; i < 3; ++i) m.position_m[i] += f.glitch_position_m[i];
+  }
+  if (f.dropout_start_s >= 0.0 && t >= f.dropout_start_s - 0.5 * tick_s_ &&
+      t < f.dropout_start_s + f.dropout_length_s - 0.5 * tick_s_) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.position_m.fill(nan);
+    m.velocity_m_s.fill(nan);
+    m.euler_rad.fill(nan);
+    m.body_rate_rad_s.fill(nan);
+  }
+  return m;
+}
+
+void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
+  if (at(scenario_.faults.kick_time_s)) plant_.apply_velocity_change(scenario_.faults.kick_m_s);
+  if (scenario_.wind.any()) {
+    wind_N_ = wind_.force_N(plant_.time_s());
+    plant_.set_external_force_N(wind_N_);
+  }
+  plant_.set_rotor_speeds(command);
+  plant_.advance(tick_s_);
+  ++tick_;
+}
+
+std::array<double, 3> VehicleSimulation::total_disturbance_force_N() const {
+  std::array<double, 3> f = plant_.disturbance_force_N();
+  for (std::size_t i = 0; i < 3; ++i) f[i] += wind_N_[i];
+  return f;
+}
+
+}  // namespace sil

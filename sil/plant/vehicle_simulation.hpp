@@ -1,0 +1,50 @@
+// The simulated vehicle as a flight controller meets it, one 1 kHz tick at a time: the
+// plant (the truth), the wind it flies in, the faults that hit it and the sensing chain
+// between it and the controller. The in-process runner, the SIL's plant process and the
+// emulated target all drive this one class, so every build flies the same scenario.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/interfaces/vehicle_io.hpp"
+#include "sil/plant/quadrotor_plant.hpp"
+#include "sil/plant/sensor_model.hpp"
+#include "sil/plant/vehicle_scenario.hpp"
+#include "sil/plant/wind_model.hpp"
+
+namespace sil {
+
+class VehicleSimulation {
+ public:
+  /// start: the true initial state (the scenario's offset and velocity are added to it).
+  VehicleSimulation(const VehicleScenario& scenario, const fc::VehicleState<double>& start, double tick_s = 0.001,
+                    double plant_step_s = 0.25e-3);
+
+  /// What the controller receives at this tick (call once per tick, before step()): the
+  /// sensing chain's sample, or NaN everywhere during a dropout.
+  fc::VehicleState<double> measure();
+
+  /// Holds `command` over one tick: wind and kick applied, the plant integrated.
+  void step(const fc::RotorCommand<double>& command);
+
+  fc::VehicleState<double> truth() const { return plant_.state(); }
+  double time_s() const { return plant_.time_s(); }
+  const QuadrotorPlant& plant() const { return plant_; }
+  /// F_d of the paper plus the wind over the current tick (N), for the logs.
+  std::array<double, 3> total_disturbance_force_N() const;
+  std::uint64_t tick() const { return tick_; }
+
+ private:
+  bool at(double event_s) const;
+
+  VehicleScenario scenario_;
+  QuadrotorPlant plant_;
+  WindModel wind_;
+  SensorModel sensors_;
+  double tick_s_;
+  std::uint64_t tick_ = 0;
+  std::array<double, 3> wind_N_{};
+};
+
+}  // namespace sil
