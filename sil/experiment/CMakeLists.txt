@@ -3,6 +3,7 @@ add_library(sil_experiment STATIC
   closed_loop_flight.cpp
   flight_log.cpp
   run_metrics.cpp
+  scenario_options.cpp
   summary_report.cpp
 )
 target_link_libraries(sil_experiment PUBLIC fc_core sil_plant PRIVATE fc_protocol fc_warnings)

@@ -12,6 +12,7 @@
 #include "firmware/app/flight_controller_config.hpp"
 #include "hal/linux/command_line.hpp"
 #include "sil/experiment/closed_loop_flight.hpp"
+#include "sil/experiment/scenario_options.hpp"
 #include "sil/experiment/summary_report.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ struct Options {
   sil::TorqueDisturbanceReading torque_reading = sil::TorqueDisturbanceReading::kTorque;
   bool through_can_codec = false;
   bool classic_state_codec = false;
+  sil::FlightSpec scenario;  ///< --config and the scenario options, copied into every run
 };
 
 void usage() {
@@ -38,6 +40,7 @@ void usage() {
       "                        [--log-every TICKS (0 = no CSV)] [--torque-reading torque|angular-acceleration]\n"
       "                        [--through-can-codec]  (state and commands through the SIL's CAN encoders/decoders)\n"
       "                        [--through-classic-can-codec]  (the same with the classic three-frame state)");
+  std::fputs(sil::scenario_option_usage(), stdout);
 }
 
 std::vector<std::string> split(std::string_view s) {
@@ -61,6 +64,8 @@ bool parse(int argc, char** argv, Options& o) {
   long n = 0;
   const bool ok = command_line.parse({"--through-can-codec", "--through-classic-can-codec"}, [&](std::string_view a,
                                                                                                   std::string_view v) {
+    const sil::OptionResult scenario_option = sil::apply_scenario_option(a, v, o.scenario);
+    if (scenario_option != sil::OptionResult::kNotMine) return scenario_option == sil::OptionResult::kTaken;
     if (a == "--through-can-codec" || a == "--through-classic-can-codec") {
       o.through_can_codec = true;
       o.classic_state_codec = a == "--through-classic-can-codec";
@@ -112,7 +117,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     return true;
   });
-  return ok && o.duration_s > 0.0 && o.tilt_limit_deg > 0.0 && o.tilt_limit_deg < 80.0;
+  return ok && o.duration_s > 0.0 && o.duration_s <= 86400.0 && o.tilt_limit_deg > 0.0 && o.tilt_limit_deg < 80.0;
 }
 
 }  // namespace
@@ -142,6 +147,8 @@ int main(int argc, char** argv) {
             env == sil::EnvelopeChoice::kPaper ? std::array<double, 3>{paper_h[0], paper_h[1], paper_h[2]} : o.feasible_h;
         r.spec.duration_s = o.duration_s;
         r.spec.tilt_limit_deg = o.tilt_limit_deg;
+        r.spec.profile = o.scenario.profile;
+        r.spec.scenario = o.scenario.scenario;
         r.spec.scenario.disturbances.torque_reading = o.torque_reading;
         r.spec.log_every_ticks = o.log_every;
         r.spec.through_can_codec = o.through_can_codec;

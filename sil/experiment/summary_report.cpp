@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "sil/experiment/closed_loop_flight.hpp"
+#include "sil/experiment/scenario_options.hpp"
 
 namespace sil {
 namespace {
@@ -38,6 +39,14 @@ void put_array(std::FILE* f, const std::array<double, 3>& v) {
   std::fprintf(f, "[%.6g, %.6g, %.6g]", v[0], v[1], v[2]);
 }
 
+void put_optional_array(std::FILE* f, const std::optional<std::array<double, 3>>& v) {
+  if (v) {
+    put_array(f, *v);
+  } else {
+    std::fputs("null", f);
+  }
+}
+
 void put_json_string(std::FILE* f, std::string_view s) {
   std::fputc('"', f);
   for (char c : s) {
@@ -68,7 +77,7 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
                  !r.spec.through_can_codec ? "none" : r.spec.classic_state_codec ? "classic" : "fd",
                  r.spec.scenario.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
                                                                                          : "angular-acceleration");
-    put_array(f, s.max_abs_err_window_m);
+    put_optional_array(f, s.window_err_m);
     std::fprintf(f, ", \"rms_err_m\": ");
     put_array(f, s.rms_err_m);
     std::fprintf(f, ",\n   \"envelope_violations\": %llu, \"first_violation_s\": [",
@@ -84,9 +93,27 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
     put_array(f, s.max_err_over_rho);
     std::fprintf(f,
                  ",\n   \"finite\": %s, \"max_tilt_deg\": %.4g, \"rotor_speed_min_rad_s\": %.5g, "
-                 "\"rotor_speed_max_rad_s\": %.5g, \"wall_time_s\": %.4f}%s\n",
+                 "\"rotor_speed_max_rad_s\": %.5g, \"wall_time_s\": %.4f,\n",
                  s.finite ? "true" : "false", s.max_tilt_deg, s.rotor_speed_min_rad_s, s.rotor_speed_max_rad_s,
-                 s.wall_time_s, n + 1 < runs.size() ? "," : "");
+                 s.wall_time_s);
+    std::fprintf(f, "   \"window_err_m\": ");
+    put_optional_array(f, s.window_err_m);
+    std::fprintf(f, ", \"final_window_err_m\": ");
+    put_optional_array(f, s.final_window_err_m);
+    std::fprintf(f, ", \"tumbled\": %s, \"first_tumble_s\": ", s.tumbled ? "true" : "false");
+    if (s.first_tumble_s) {
+      std::fprintf(f, "%.3f", *s.first_tumble_s);
+    } else {
+      std::fputs("null", f);
+    }
+    std::fprintf(f, ", \"max_true_tilt_deg\": %.4g, \"true_tilt_over_limit_ticks\": %llu,\n", s.max_tilt_deg,
+                 static_cast<unsigned long long>(s.true_tilt_over_limit_ticks));
+    std::fprintf(f, "   \"limit_counts\": {\"tilt_limited\": %u, \"lift_limited\": %u, \"envelope_clamped\": %u, "
+                 "\"mixer_saturated\": %u},\n   \"scenario\": ",
+                 s.limit_counts.tilt_limited, s.limit_counts.lift_limited, s.limit_counts.envelope_clamped,
+                 s.limit_counts.mixer_saturated);
+    write_scenario_json(f, r.spec);
+    std::fprintf(f, "}%s\n", n + 1 < runs.size() ? "," : "");
   }
   std::fprintf(f, " ],\n \"deviations\": [\n");
   const std::size_t count = sizeof(kDeviations) / sizeof(kDeviations[0]);
@@ -116,14 +143,20 @@ void print_table(const std::vector<RunRecord>& runs) {
       }
     }
     std::snprintf(first, sizeof first, "%s %s %s", parts[0], parts[1], parts[2]);
-    const bool band_ok = s.max_abs_err_window_m[0] < 0.01 && s.max_abs_err_window_m[1] < 0.01 &&
-                         s.max_abs_err_window_m[2] < 0.01;
-    std::printf("%-13s %-6s %-8s | %7.2f %7.2f %7.2f %s | %7.1f %7.1f %7.1f  | %-9llu %-22s | %5.1f %-6s\n",
+    char window[40];
+    if (s.window_err_m) {
+      const std::array<double, 3>& w = *s.window_err_m;
+      const bool band_ok = w[0] < 0.01 && w[1] < 0.01 && w[2] < 0.01;
+      std::snprintf(window, sizeof window, "%7.2f %7.2f %7.2f %s", 1e3 * w[0], 1e3 * w[1], 1e3 * w[2],
+                    band_ok ? "in " : "OUT");
+    } else {
+      std::snprintf(window, sizeof window, "%-27s", "  (window not flown)");
+    }
+    std::printf("%-13s %-6s %-8s | %s | %7.1f %7.1f %7.1f  | %-9llu %-22s | %5.1f %-6s%s\n",
                 std::string(fc::position_law_name(r.spec.controller)).c_str(), precision_name(r.spec.precision),
-                envelope_name(r.spec.envelope), 1e3 * s.max_abs_err_window_m[0], 1e3 * s.max_abs_err_window_m[1],
-                1e3 * s.max_abs_err_window_m[2], band_ok ? "in " : "OUT", 1e3 * s.rms_err_m[0], 1e3 * s.rms_err_m[1],
+                envelope_name(r.spec.envelope), window, 1e3 * s.rms_err_m[0], 1e3 * s.rms_err_m[1],
                 1e3 * s.rms_err_m[2], static_cast<unsigned long long>(s.envelope_violations), first, s.max_tilt_deg,
-                s.finite ? "yes" : "NO");
+                s.finite ? "yes" : "NO", s.tumbled ? " TUMBLED" : "");
   }
   std::printf("\n'in'/'OUT': every axis inside/outside the +-10 mm band between 18 s and 22 s.\n");
 }
