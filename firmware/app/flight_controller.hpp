@@ -51,6 +51,16 @@ struct AttitudeSetpoint {
   T lift_N = T(0);
 };
 
+/// The mean acceleration the rotors' lift gave the vehicle along its measured attitude over
+/// one position period (gravity included), handed from the attitude loop to the position
+/// loop's observers (PositionObserverFeed::kMeasuredThrust).
+template <typename T>
+struct ThrustAccelerationWindow {
+  Vec3<T> mean_accel_m_s2 = Vec3<T>::Zero();
+  std::uint64_t end_tick = 0;  ///< the window covers ticks [end_tick - divider + 1, end_tick]
+  bool valid = false;
+};
+
 /// Fields are written by exactly one loop each (marked), so the two interrupts of the
 /// flight image never write the same word.
 template <typename T>
@@ -68,6 +78,7 @@ struct FlightControllerStatus {
   std::uint32_t envelope_clamp_count = 0;   ///< PPC axis-ticks outside the transform's domain.
   std::uint32_t rejected_position_samples = 0;  ///< non-finite state or reference.
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
+  std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
   // --- written by the attitude loop
   Vec3<T> attitude_disturbance_estimate_rad_s2 = Vec3<T>::Zero();
   Vec3<T> attitude_reference_rad = Vec3<T>::Zero();  ///< (phi_E, theta_E, psi_E) before the filter.
@@ -76,6 +87,7 @@ struct FlightControllerStatus {
   std::uint32_t pitch_floor_count = 0;      ///< ticks with |theta| beyond 80 deg.
   std::uint32_t rejected_attitude_samples = 0;  ///< non-finite attitude, rates or yaw reference.
   std::uint32_t attitude_component_rejections = 0;  ///< non-finite values stopped inside HOSM/mixer/differentiator.
+  std::uint32_t tilt_over_limit_count = 0;  ///< attitude ticks with the MEASURED tilt beyond the tilt limit.
 };
 
 template <typename T>
@@ -112,7 +124,23 @@ class FlightController {
   NdiAttitudeLaw<T> attitude_law_{};
   RotorMixer<T> mixer_{};
 
+  bool position_sample_plausible(const Vec3<T>& position, const Vec3<T>& velocity);
+
   LatestValue<AttitudeSetpoint<T>> setpoint_{};
+  // Flight configuration state (each unused by paper()).
+  LatestValue<ThrustAccelerationWindow<T>> thrust_window_{};
+  Vec3<T> thrust_accel_sum_{Vec3<T>::Zero()};
+  int thrust_accel_samples_ = 0;
+  Vec4<T> rotor_speed_estimate_{Vec4<T>::Zero()};
+  bool has_rotor_speed_estimate_ = false;
+  PositionObserverInput<T> pending_observer_input_{};  ///< measured at the last position tick
+  std::uint64_t pending_observer_tick_ = 0;
+  bool has_pending_observer_input_ = false;
+  Vec3<T> gate_position_{Vec3<T>::Zero()};
+  Vec3<T> gate_velocity_{Vec3<T>::Zero()};
+  std::uint64_t gate_tick_ = 0;
+  bool gate_armed_ = false;
+  int gate_consecutive_rejections_ = 0;
   Vec3<T> hosm_known_accel_{Vec3<T>::Zero()};       ///< e_ddot's known part for the next HOSM step.
   Vec3<T> previous_vehicle_accel_{Vec3<T>::Zero()};  ///< W I^-1 tau + f_A of the last interval.
   bool has_previous_vehicle_accel_ = false;

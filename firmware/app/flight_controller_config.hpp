@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "firmware/control/attitude/attitude_command_filter.hpp"
+#include "firmware/control/position/ppc_position_law.hpp"
 #include "firmware/control/prescribed_performance.hpp"
 #include "firmware/estimation/higher_order_sliding_mode_observer.hpp"
 #include "firmware/math/linear_algebra.hpp"
@@ -29,6 +30,18 @@ constexpr std::string_view position_law_name(PositionLawKind kind) {
   }
   return "unknown";
 }
+
+/// What the position observers are told the vehicle's acceleration was.
+enum class PositionObserverFeed {
+  kSetpoint,        ///< the limited acceleration the position loop asked for (the paper's reading)
+  kMeasuredThrust,  ///< the lift the (lagged, clipped) rotors produce along the measured attitude
+};
+
+/// Where the attitude law takes the attitude-error rate from.
+enum class AttitudeRateSource {
+  kObserver,  ///< the HOSM's e_dot_hat from the differentiated Euler angles (the paper)
+  kGyro,      ///< W(Theta) Omega_measured - Theta_dot_cmd: the measured body rates
+};
 
 template <typename T>
 struct FlightControllerConfig {
@@ -69,6 +82,33 @@ struct FlightControllerConfig {
   T attitude_period_s = T(0.001);
   int position_divider = 5;
 
+  // --- The flight configuration's additions (docs/derivation.md section 20); each default
+  // is the paper's behaviour, so paper() flies exactly as before.
+  PpcLawForm ppc_form = PpcLawForm::kPaper;
+  T ppc_barrier_lambda_max = T(0.866);
+  PositionObserverFeed position_observer_feed = PositionObserverFeed::kSetpoint;
+  AttitudeRateSource attitude_rate_source = AttitudeRateSource::kObserver;
+  bool hdo_constant_mode = false;
+  /// Nominal first-order time constant of the rotors, known to the controller (0: ideal).
+  T rotor_time_constant_s = T(0);
+  /// Observers do not integrate one step longer than this (0: no cap, the paper).
+  T observer_max_step_s = T(0);
+  /// Plausibility gates at the entrance (0: off). A sample whose velocity differs from the
+  /// last accepted one by more than max_velocity_jump_m_s, or whose position differs from
+  /// the last accepted one propagated by its velocity by more than max_position_jump_m, is
+  /// rejected and counted; after gate_accept_after consecutive rejections the new level is
+  /// accepted (a real kick, not a glitch) and the observers re-anchor on it.
+  T max_velocity_jump_m_s = T(0);
+  T max_position_jump_m = T(0);
+  int gate_accept_after = 3;
+
+  /// The paper's configuration (Tables, pole placement, the project's feasible decay rates
+  /// are NOT applied: set_decay_rates() chooses the envelope).
+  static FlightControllerConfig paper() { return FlightControllerConfig{}; }
+  /// The flight configuration (docs/derivation.md section 20): the same four laws, made to
+  /// survive sensing noise, rotor lag, model error and faults.
+  static FlightControllerConfig flight();
+
   /// The paper's decay rates h (infeasible from the paper's initial state, see
   /// docs/derivation.md "Envelope feasibility").
   static constexpr std::array<T, 3> kPaperDecayRates{T(0.6), T(0.6), T(1)};
@@ -79,5 +119,25 @@ struct FlightControllerConfig {
     for (std::size_t i = 0; i < 3; ++i) envelope[i].decay_rate_1_s = h[i];
   }
 };
+
+template <typename T>
+FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
+  FlightControllerConfig c;
+  c.set_decay_rates(kFeasibleDecayRates);
+  c.ppc_form = PpcLawForm::kBarrierGain;
+  c.ppc_barrier_lambda_max = T(0.866);  // beta_max = 4
+  // Measured (docs/derivation.md 20.3): the measured-thrust feed makes the HDO estimate the
+  // external force, but biased by any lift-coefficient error (5 % -> 22 mm on the helix), and
+  // the lag model below made noisy flights diverge; both stay options, off here.
+  c.position_observer_feed = PositionObserverFeed::kSetpoint;
+  c.attitude_rate_source = AttitudeRateSource::kGyro;
+  c.hdo_constant_mode = true;
+  c.rotor_time_constant_s = T(0);
+  c.observer_max_step_s = T(0.02);
+  c.max_velocity_jump_m_s = T(0.3);
+  c.max_position_jump_m = T(0.1);
+  c.gate_accept_after = 3;
+  return c;
+}
 
 }  // namespace fc

@@ -66,7 +66,12 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
   }
   const typename CompositeNdiPositionLaw<T>::Params ndi{c.position_k_p_1_s2, c.position_k_d_1_s, drag_over_mass};
   ndi_law_.configure(ndi);
-  ppc_law_.configure({ndi, c.envelope});
+  ppc_law_.configure({ndi, c.envelope, c.ppc_form, c.ppc_barrier_lambda_max});
+  if (!(c.ppc_barrier_lambda_max > T(0)) || !(c.ppc_barrier_lambda_max < T(0.99)) ||
+      !(c.rotor_time_constant_s >= T(0)) || !(c.observer_max_step_s >= T(0)) || !(c.max_velocity_jump_m_s >= T(0)) ||
+      !(c.max_position_jump_m >= T(0)) || c.gate_accept_after < 1) {
+    return ConfigureResult::kBadGain;
+  }
   command_filter_.configure(c.command_filter);
   differentiator_.configure({c.bndic_differentiator_time_constant_s});
   attitude_law_.configure({c.attitude_k_rate_1_s, c.attitude_k_angle_1_s2, detail::to_vec3(v.inertia_kg_m2)});
@@ -94,6 +99,17 @@ void FlightController<T>::reset() {
   last_command_.rotor_speed_rad_s.fill(config_.vehicle.rotor_speed_min_rad_s);
   tick_count_ = 0;
   status_ = FlightControllerStatus<T>{};
+  thrust_window_.reset();
+  thrust_accel_sum_.setZero();
+  thrust_accel_samples_ = 0;
+  rotor_speed_estimate_.setZero();
+  has_rotor_speed_estimate_ = false;
+  pending_observer_input_ = PositionObserverInput<T>{};
+  pending_observer_tick_ = 0;
+  has_pending_observer_input_ = false;
+  gate_armed_ = false;
+  gate_consecutive_rejections_ = 0;
+  ppc_law_.reset_counters();
 }
 
 template <typename T>
@@ -123,6 +139,10 @@ void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T
     ++status_.rejected_position_samples;
     return;
   }
+  if (!position_sample_plausible(detail::to_vec3(state.position_m), detail::to_vec3(state.velocity_m_s))) {
+    ++status_.implausible_position_samples;
+    return;
+  }
   const T time_s = static_cast<T>(tick) * config_.attitude_period_s;
   // Nominally one position period; longer if a rejected sample skipped a position tick.
   const std::uint64_t elapsed_ticks =
@@ -138,6 +158,21 @@ void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T
   if (!hdo_.initialized()) hdo_.initialize(error_rate);
   if (!eso_.initialized()) eso_.initialize(error_rate);
 
+  const bool measured_feed = config_.position_observer_feed == PositionObserverFeed::kMeasuredThrust;
+  if (measured_feed) {
+    // The observers advance over the interval that just ended, with what the vehicle did
+    // over it (the attitude loop's thrust window), from the previous tick's measurement:
+    // explicit Euler as in the paper, with the input known instead of assumed.
+    const ThrustAccelerationWindow<T> window = thrust_window_.read();
+    if (has_pending_observer_input_ && window.valid) {
+      const T obs_dt = config_.attitude_period_s * static_cast<T>(tick - pending_observer_tick_);
+      PositionObserverInput<T> obs = pending_observer_input_;
+      obs.known_acceleration_m_s2 += window.mean_accel_m_s2;
+      hdo_.update(obs, obs_dt);
+      eso_.update(obs, obs_dt);
+    }
+  }
+
   const PositionLawInput<T> in{time_s, error, error_rate, velocity, ref.accel_m_s2, position_disturbance_accel()};
   const Vec3<T> requested = config_.position_law == PositionLawKind::kPpcNdicHdo ? ppc_law_.update(in)
                                                                                  : ndi_law_.update(in);
@@ -145,10 +180,16 @@ void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T
 
   // Observers see the acceleration that survived the limits (anti-windup).
   const T drag_over_mass = config_.vehicle.drag_coeff_kg_s / config_.vehicle.mass_kg;
-  const PositionObserverInput<T> obs{-drag_over_mass * velocity - ref.accel_m_s2 + thrust.achieved_accel_m_s2,
-                                     error_rate};
-  hdo_.update(obs, dt);
-  eso_.update(obs, dt);
+  if (measured_feed) {
+    pending_observer_input_ = {-drag_over_mass * velocity - ref.accel_m_s2, error_rate};
+    pending_observer_tick_ = tick;
+    has_pending_observer_input_ = true;
+  } else {
+    const PositionObserverInput<T> obs{-drag_over_mass * velocity - ref.accel_m_s2 + thrust.achieved_accel_m_s2,
+                                       error_rate};
+    hdo_.update(obs, dt);
+    eso_.update(obs, dt);
+  }
 
   setpoint_.publish({thrust.roll_rad, thrust.pitch_rad, thrust.lift_N});
 
@@ -162,6 +203,43 @@ void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T
   status_.disturbance_force_estimate_N = config_.vehicle.mass_kg * position_disturbance_accel();
   status_.position_component_rejections =
       hdo_.rejected_input_count() + eso_.rejected_input_count() + inversion_.rejected_input_count();
+}
+
+template <typename T>
+bool FlightController<T>::position_sample_plausible(const Vec3<T>& position, const Vec3<T>& velocity) {
+  const bool gated = config_.max_velocity_jump_m_s > T(0) || config_.max_position_jump_m > T(0);
+  if (!gated) return true;
+  const T dt = config_.attitude_period_s * static_cast<T>(config_.position_divider);
+  bool plausible = true;
+  if (gate_armed_) {
+    // Scale the bounds with the time since the last accepted sample (rejections and
+    // dropouts widen what physics allows).
+    const T periods = static_cast<T>(gate_consecutive_rejections_ + 1);
+    const Vec3<T> predicted = gate_position_ + (periods * dt) * gate_velocity_;
+    for (int i = 0; i < 3; ++i) {
+      if (config_.max_velocity_jump_m_s > T(0) &&
+          !(math::abs(velocity[i] - gate_velocity_[i]) <= periods * config_.max_velocity_jump_m_s)) {
+        plausible = false;
+      }
+      if (config_.max_position_jump_m > T(0) &&
+          !(math::abs(position[i] - predicted[i]) <= periods * config_.max_position_jump_m)) {
+        plausible = false;
+      }
+    }
+  }
+  if (!plausible && ++gate_consecutive_rejections_ < config_.gate_accept_after) return false;
+  if (!plausible) {
+    // The new level persisted: a real change (a kick), not a glitch. The observers
+    // re-anchor on it instead of reading the jump as a disturbance.
+    hdo_.reset();
+    eso_.reset();
+    has_pending_observer_input_ = false;
+  }
+  gate_consecutive_rejections_ = 0;
+  gate_position_ = position;
+  gate_velocity_ = velocity;
+  gate_armed_ = true;
+  return true;
 }
 
 template <typename T>
@@ -187,7 +265,9 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
   }
   const AttitudeCommand<T>& cmd = command_filter_.update(reference, dt);
 
+  // Roll and yaw are angles on a circle: the short way round (pitch stays in +-90 deg).
   Vec3<T> error = euler - cmd.angle_rad;
+  error[0] = math::wrap_pi(error[0]);
   error[2] = math::wrap_pi(error[2]);
   const AttitudeKinematics<T> kin = attitude_kinematics(euler, body_rate);
   status_.pitch_floor_count += kin.pitch_floored ? 1U : 0U;
@@ -204,7 +284,8 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
     } else {
       hosm_.update(error, hosm_known_accel_, dt);
     }
-    error_rate = hosm_.error_rate_estimate_rad_s();
+    error_rate = config_.attitude_rate_source == AttitudeRateSource::kGyro ? Vec3<T>(kin.w * body_rate - cmd.rate_rad_s)
+                                                                          : hosm_.error_rate_estimate_rad_s();
     disturbance = hosm_.lumped_disturbance_rad_s2();
   } else {
     error_rate = differentiator_.update(error, dt);
@@ -219,7 +300,42 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
   // ticks k-1, k, k+1 is dt^2 times the MEAN of the last two intervals' accelerations,
   // while the filter's command advances by exactly dt^2 accel_k (derivation, "HOSM
   // input timing"); feeding the latest interval alone leaves -delta/2 in D_hat.
-  const Vec3<T> vehicle_accel = attitude_law_.virtual_from_body_torque(kin, mixed.achieved_torque_N_m) + drift;
+  // With lagged rotors the vehicle feels the speeds the rotors have reached, not the ones
+  // commanded: the nominal first-order lag predicts them (docs/derivation.md 20.4).
+  T produced_lift_N = mixed.achieved_lift_N;
+  Vec3<T> produced_torque_N_m = mixed.achieved_torque_N_m;
+  if (config_.rotor_time_constant_s > T(0)) {
+    if (!has_rotor_speed_estimate_) {
+      rotor_speed_estimate_ = mixed.rotor_speed_rad_s;
+      has_rotor_speed_estimate_ = true;
+    }
+    const T blend = T(1) - math::exp(-dt / config_.rotor_time_constant_s);
+    rotor_speed_estimate_ += blend * (mixed.rotor_speed_rad_s - rotor_speed_estimate_);
+    mixer_.forward(rotor_speed_estimate_, produced_lift_N, produced_torque_N_m);
+  }
+  if (config_.position_observer_feed == PositionObserverFeed::kMeasuredThrust) {
+    // f = -(Y_L / m) b3 + g e_z: the lift along the MEASURED body z axis (z down).
+    const T s_phi = math::sin(euler[0]);
+    const T c_phi = math::cos(euler[0]);
+    const T s_theta = math::sin(euler[1]);
+    const T c_theta = math::cos(euler[1]);
+    const T s_psi = math::sin(euler[2]);
+    const T c_psi = math::cos(euler[2]);
+    const Vec3<T> body_z(c_phi * s_theta * c_psi + s_phi * s_psi, c_phi * s_theta * s_psi - s_phi * c_psi,
+                         c_phi * c_theta);
+    thrust_accel_sum_ += -(produced_lift_N / config_.vehicle.mass_kg) * body_z +
+                         Vec3<T>(T(0), T(0), config_.vehicle.gravity_m_s2);
+    ++thrust_accel_samples_;
+    if ((tick + 1U) % static_cast<std::uint64_t>(config_.position_divider) == 0U) {
+      thrust_window_.publish({thrust_accel_sum_ / static_cast<T>(thrust_accel_samples_), tick, true});
+      thrust_accel_sum_.setZero();
+      thrust_accel_samples_ = 0;
+    }
+  }
+  const T cos_tilt = math::cos(euler[0]) * math::cos(euler[1]);
+  status_.tilt_over_limit_count += cos_tilt < math::cos(config_.tilt_max_rad) ? 1U : 0U;
+
+  const Vec3<T> vehicle_accel = attitude_law_.virtual_from_body_torque(kin, produced_torque_N_m) + drift;
   if (!has_previous_vehicle_accel_) previous_vehicle_accel_ = vehicle_accel;
   hosm_known_accel_ = T(0.5) * (vehicle_accel + previous_vehicle_accel_) - cmd.accel_rad_s2;
   previous_vehicle_accel_ = vehicle_accel;

@@ -22,7 +22,8 @@ constexpr double kTick_s = 0.001;
 
 template <typename T>
 fc::FlightControllerConfig<T> controller_config(const FlightSpec& spec) {
-  fc::FlightControllerConfig<T> c;
+  fc::FlightControllerConfig<T> c = spec.profile == ControllerProfile::kFlight ? fc::FlightControllerConfig<T>::flight()
+                                                                               : fc::FlightControllerConfig<T>::paper();
   c.position_law = spec.controller;
   c.set_decay_rates({static_cast<T>(spec.decay_rates_1_s[0]), static_cast<T>(spec.decay_rates_1_s[1]),
                      static_cast<T>(spec.decay_rates_1_s[2])});

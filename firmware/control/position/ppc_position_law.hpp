@@ -5,6 +5,13 @@
 // Defined reaction outside the transform's domain: on an axis where |e| >= 0.999 rho the
 // transform is clamped and that axis falls back to the composite NDI law (same gains, same
 // observer) until the error is back inside; clamp_count() counts those axis-ticks.
+//
+// PpcLawForm::kBarrierGain (the flight configuration, docs/derivation.md section 20.1):
+//   lambda_c = clamp(e / rho, -lambda_max, lambda_max),  beta = 1 / (1 - lambda_c^2)
+//   a_u = eta v/m - F_d_hat/m + p_ref_ddot - k_d sqrt(beta) e_dot - k_p beta e
+// Continuous and bounded in (e, e_dot) everywhere, no switch, no r^2 term; the restoring
+// acceleration k_p beta e grows toward the edge and keeps growing (at k_p beta_max) beyond
+// it, so a residual disturbance below k_p beta_max rho is held inside the envelope.
 #pragma once
 
 #include <array>
@@ -15,12 +22,17 @@
 
 namespace fc {
 
+enum class PpcLawForm { kPaper, kBarrierGain };
+
 template <typename T>
 class PpcPositionLaw {
  public:
   struct Params {
     typename CompositeNdiPositionLaw<T>::Params ndi{};
     std::array<PerformanceEnvelopeAxis<T>, 3> envelope{};
+    PpcLawForm form = PpcLawForm::kPaper;
+    /// kBarrierGain: |lambda| at which the gain stops growing (beta_max = 1/(1 - lambda_max^2)).
+    T barrier_lambda_max = T(0.866);
   };
 
   void configure(const Params& params) {
@@ -29,6 +41,7 @@ class PpcPositionLaw {
   }
 
   Vec3<T> update(const PositionLawInput<T>& in) {
+    if (params_.form == PpcLawForm::kBarrierGain) return barrier_gain_update(in);
     const Vec3<T> ndi = fallback_.update(in);
     Vec3<T> a_u;
     for (int i = 0; i < 3; ++i) {
@@ -49,12 +62,35 @@ class PpcPositionLaw {
     return a_u;
   }
 
+  /// beta of each axis at the last kBarrierGain update (1 at the centre of the envelope).
+  const Vec3<T>& last_barrier_gain() const { return barrier_gain_; }
+  void reset_counters() { clamp_count_ = 0; }
+
   const std::array<PrescribedPerformanceState<T>, 3>& last_transform() const { return last_; }
   std::uint32_t clamp_count() const { return clamp_count_; }
   const Params& params() const { return params_; }
 
  private:
+  Vec3<T> barrier_gain_update(const PositionLawInput<T>& in) {
+    Vec3<T> a_u;
+    const T lambda_max = params_.barrier_lambda_max;
+    for (int i = 0; i < 3; ++i) {
+      const PerformanceEnvelopeAxis<T>& env = params_.envelope[static_cast<std::size_t>(i)];
+      const T lambda_raw = in.error_m[i] / env.rho_m(in.time_s);
+      // NaN compares false both ways: it lands on +lambda_max, so the gain stays finite.
+      const T lambda = lambda_raw < lambda_max ? (lambda_raw > -lambda_max ? lambda_raw : -lambda_max) : lambda_max;
+      if (!(math::abs(lambda_raw) < lambda_max)) ++clamp_count_;
+      const T beta = T(1) / (T(1) - lambda * lambda);
+      barrier_gain_[i] = beta;
+      a_u[i] = params_.ndi.drag_over_mass_1_s * in.velocity_m_s[i] - in.disturbance_accel_m_s2[i] +
+               in.reference_accel_m_s2[i] - params_.ndi.k_d_1_s[i] * math::sqrt(beta) * in.error_rate_m_s[i] -
+               params_.ndi.k_p_1_s2[i] * beta * in.error_m[i];
+    }
+    return a_u;
+  }
+
   Params params_{};
+  Vec3<T> barrier_gain_ = Vec3<T>::Ones();
   CompositeNdiPositionLaw<T> fallback_{};
   std::array<PrescribedPerformanceState<T>, 3> last_{};
   std::uint32_t clamp_count_ = 0;
