@@ -13,5 +13,7 @@ template <typename T>
 using Vec4 = Eigen::Matrix<T, 4, 1>;
 template <typename T>
 using Mat3 = Eigen::Matrix<T, 3, 3>;
+template <typename T>
+using Mat4 = Eigen::Matrix<T, 4, 4>;
 
 }  // namespace fc

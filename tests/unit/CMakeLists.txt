@@ -6,7 +6,9 @@ add_executable(core_tests
   extended_state_observer_test.cpp
   flight_controller_test.cpp
   harmonic_disturbance_observer_test.cpp
+  hdo_constant_mode_test.cpp
   higher_order_sliding_mode_observer_test.cpp
+  observer_gap_and_gate_test.cpp
   prescribed_performance_test.cpp
   rotor_mixer_test.cpp
   scalar_math_test.cpp
