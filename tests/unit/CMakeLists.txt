@@ -3,14 +3,19 @@ add_executable(core_tests
   arming_and_handoff_test.cpp
   attitude_command_filter_test.cpp
   attitude_kinematics_test.cpp
+  composite_ndi_position_law_test.cpp
   extended_state_observer_test.cpp
+  filtered_differentiator_test.cpp
   flight_controller_test.cpp
   harmonic_disturbance_observer_test.cpp
   higher_order_sliding_mode_observer_test.cpp
+  ndi_attitude_law_test.cpp
+  ppc_position_law_test.cpp
   prescribed_performance_test.cpp
   rotor_mixer_test.cpp
   scalar_math_test.cpp
   thrust_vector_inversion_test.cpp
+  yaw_wrap_test.cpp
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 gtest_discover_tests(core_tests)

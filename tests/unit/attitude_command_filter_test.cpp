@@ -44,5 +44,24 @@ TEST(AttitudeCommandFilter, YawTakesTheShortWayRoundPi) {
   EXPECT_NEAR(std::abs(filter.command().angle_rad[2]), 3.1f, 1e-3f);
 }
 
+
+// The whole path stays on the 0.083 rad arc through +-pi, moving upwards (3.1 -> pi ->
+// -pi -> -3.1): without the wrap of the difference the end point would be the same but the
+// path would sweep 6.2 rad back through zero.
+TEST(AttitudeCommandFilter, YawPathIsTheShortArc) {
+  AttitudeCommandFilter<double> filter;
+  filter.configure({40.0, 1.0});
+  filter.initialize(Vec3<double>(0.0, 0.0, 3.1));
+  const double arc = 2.0 * (M_PI - 3.1);
+  for (int k = 0; k < 500; ++k) {
+    const auto& c = filter.update(Vec3<double>(0.0, 0.0, -3.1), 1e-3);
+    const double travelled = std::remainder(c.angle_rad[2] - 3.1, 2.0 * M_PI);  // along the short arc
+    EXPECT_GE(travelled, -1e-9) << "tick " << k;
+    EXPECT_LE(travelled, arc + 1e-9) << "tick " << k;
+    EXPECT_GE(c.rate_rad_s[2], 0.0) << "tick " << k;  // critically damped: never turns back
+    EXPECT_LE(std::abs(c.angle_rad[2]), M_PI + 1e-12) << "tick " << k;  // the state stays wrapped
+  }
+}
+
 }  // namespace
 }  // namespace fc
