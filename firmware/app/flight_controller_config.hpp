@@ -131,7 +131,7 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   // the lag model below made noisy flights diverge; both stay options, off here.
   c.position_observer_feed = PositionObserverFeed::kSetpoint;
   c.attitude_rate_source = AttitudeRateSource::kGyro;
-  c.hdo_constant_mode = true;
+  c.hdo_constant_mode = false;  // measured unstable with the setpoint feed (docs/derivation.md 20)
   c.rotor_time_constant_s = T(0);
   c.observer_max_step_s = T(0.02);
   c.max_velocity_jump_m_s = T(0.3);

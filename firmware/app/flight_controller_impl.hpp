@@ -42,11 +42,13 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
   const T drag_over_mass = v.drag_coeff_kg_s / v.mass_kg;
 
   using Hdo = HarmonicDisturbanceObserver<T>;
-  if (hdo_.configure({c.hdo_pole_rad_s, c.hdo_frequency_rad_s, v.mass_kg}) != Hdo::ConfigureResult::kOk) {
+  if (hdo_.configure({c.hdo_pole_rad_s, c.hdo_frequency_rad_s, v.mass_kg, c.hdo_constant_mode,
+                      c.observer_max_step_s}) != Hdo::ConfigureResult::kOk) {
     return ConfigureResult::kBadObserver;
   }
   using Eso = ExtendedStateObserver<T>;
-  if (eso_.configure({Vec3<T>::Constant(c.eso_l1_1_s), Vec3<T>::Constant(c.eso_l2_1_s2), v.mass_kg}) !=
+  if (eso_.configure({Vec3<T>::Constant(c.eso_l1_1_s), Vec3<T>::Constant(c.eso_l2_1_s2), v.mass_kg,
+                      c.observer_max_step_s}) !=
       Eso::ConfigureResult::kOk) {
     return ConfigureResult::kBadObserver;
   }
