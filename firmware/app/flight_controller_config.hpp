@@ -82,7 +82,7 @@ struct FlightControllerConfig {
   T attitude_period_s = T(0.001);
   int position_divider = 5;
 
-  // --- The flight configuration's additions (docs/derivation.md section 20); each default
+  // --- The flight configuration's additions (docs/derivation.md section 21); each default
   // is the paper's behaviour, so paper() flies exactly as before.
   PpcLawForm ppc_form = PpcLawForm::kPaper;
   T ppc_barrier_lambda_max = T(0.866);
@@ -105,7 +105,7 @@ struct FlightControllerConfig {
   /// The paper's configuration (Tables, pole placement, the project's feasible decay rates
   /// are NOT applied: set_decay_rates() chooses the envelope).
   static FlightControllerConfig paper() { return FlightControllerConfig{}; }
-  /// The flight configuration (docs/derivation.md section 20): the same four laws, made to
+  /// The flight configuration (docs/derivation.md section 21): the same four laws, made to
   /// survive sensing noise, rotor lag, model error and faults.
   static FlightControllerConfig flight();
 
@@ -126,12 +126,12 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   c.set_decay_rates(kFeasibleDecayRates);
   c.ppc_form = PpcLawForm::kBarrierGain;
   c.ppc_barrier_lambda_max = T(0.866);  // beta_max = 4
-  // Measured (docs/derivation.md 20.3): the measured-thrust feed makes the HDO estimate the
+  // Measured (docs/derivation.md 21.3): the measured-thrust feed makes the HDO estimate the
   // external force, but biased by any lift-coefficient error (5 % -> 22 mm on the helix), and
   // the lag model below made noisy flights diverge; both stay options, off here.
   c.position_observer_feed = PositionObserverFeed::kSetpoint;
   c.attitude_rate_source = AttitudeRateSource::kGyro;
-  c.hdo_constant_mode = false;  // measured unstable with the setpoint feed (docs/derivation.md 20)
+  c.hdo_constant_mode = false;  // measured unstable with the setpoint feed (docs/derivation.md 21)
   c.rotor_time_constant_s = T(0);
   c.observer_max_step_s = T(0.02);
   c.max_velocity_jump_m_s = T(0.3);

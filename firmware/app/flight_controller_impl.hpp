@@ -303,7 +303,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
   // while the filter's command advances by exactly dt^2 accel_k (derivation, "HOSM
   // input timing"); feeding the latest interval alone leaves -delta/2 in D_hat.
   // With lagged rotors the vehicle feels the speeds the rotors have reached, not the ones
-  // commanded: the nominal first-order lag predicts them (docs/derivation.md 20.4).
+  // commanded: the nominal first-order lag predicts them (docs/derivation.md 21.4).
   T produced_lift_N = mixed.achieved_lift_N;
   Vec3<T> produced_torque_N_m = mixed.achieved_torque_N_m;
   if (config_.rotor_time_constant_s > T(0)) {

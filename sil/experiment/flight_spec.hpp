@@ -14,7 +14,7 @@ namespace sil {
 enum class Precision { kDouble, kFloat };
 enum class EnvelopeChoice { kPaper, kFeasible };
 /// Which configuration of the four laws flies: the paper's, or the flight configuration
-/// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 20).
+/// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 21).
 enum class ControllerProfile { kPaper, kFlight };
 
 inline const char* precision_name(Precision p) { return p == Precision::kDouble ? "double" : "float"; }

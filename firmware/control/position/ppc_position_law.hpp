@@ -6,7 +6,7 @@
 // transform is clamped and that axis falls back to the composite NDI law (same gains, same
 // observer) until the error is back inside; clamp_count() counts those axis-ticks.
 //
-// PpcLawForm::kBarrierGain (the flight configuration, docs/derivation.md section 20.1):
+// PpcLawForm::kBarrierGain (the flight configuration, docs/derivation.md section 21.1):
 //   lambda_c = clamp(e / rho, -lambda_max, lambda_max),  beta = 1 / (1 - lambda_c^2)
 //   a_u = eta v/m - F_d_hat/m + p_ref_ddot - k_d sqrt(beta) e_dot - k_p beta e
 // Continuous and bounded in (e, e_dot) everywhere, no switch, no r^2 term; the restoring
