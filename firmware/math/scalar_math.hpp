@@ -40,6 +40,9 @@ inline float log(float x) { return std::log(x); }
 inline double log(double x) { return std::log(x); }
 inline float floor(float x) { return std::floor(x); }
 inline double floor(double x) { return std::floor(x); }
+/// x y + z with one rounding (one VFMA instruction on the Cortex-M4F's FPU).
+inline float fma(float x, float y, float z) { return std::fma(x, y, z); }
+inline double fma(double x, double y, double z) { return std::fma(x, y, z); }
 
 // --- Piecewise helpers --------------------------------------------------------------
 template <FloatingScalar T>

@@ -7,7 +7,10 @@ add_executable(core_tests
   flight_controller_test.cpp
   harmonic_disturbance_observer_test.cpp
   higher_order_sliding_mode_observer_test.cpp
+  minimum_jerk_path_test.cpp
   prescribed_performance_test.cpp
+  reference_kind_test.cpp
+  reference_trajectory_test.cpp
   rotor_mixer_test.cpp
   scalar_math_test.cpp
   thrust_vector_inversion_test.cpp

@@ -13,6 +13,7 @@ static_assert(std::is_same_v<decltype(sin(1.0f)), float>);
 static_assert(std::is_same_v<decltype(atan2(1.0f, 2.0f)), float>);
 static_assert(std::is_same_v<decltype(signed_pow_two_thirds(1.0f)), float>);
 static_assert(std::is_same_v<decltype(atanh(0.5f)), float>);
+static_assert(std::is_same_v<decltype(fma(1.0f, 2.0f, 3.0f)), float>);
 
 TEST(ScalarMath, SignedPowersKeepSignAndMagnitude) {
   EXPECT_NEAR(signed_pow_two_thirds(-8.0), -4.0, 1e-12);
@@ -24,6 +25,12 @@ TEST(ScalarMath, SignedPowersKeepSignAndMagnitude) {
 
 TEST(ScalarMath, AtanhInvertsTanh) {
   for (double x : {-2.0, -0.3, 0.0, 0.7, 3.0}) EXPECT_NEAR(atanh(std::tanh(x)), x, 1e-12);
+}
+
+TEST(ScalarMath, FmaRoundsOnce) {
+  // (1 + 2^-12)^2 - (1 + 2^-11) = 2^-24: lost by a rounded product in float, kept by fma.
+  const float x = 1.0f + 1.0f / 4096.0f;
+  EXPECT_EQ(fma(x, x, -(1.0f + 1.0f / 2048.0f)), 1.0f / 16777216.0f);
 }
 
 TEST(ScalarMath, WrapPiIsBoundedForLargeAngles) {
