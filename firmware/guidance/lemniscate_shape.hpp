@@ -3,8 +3,9 @@
 // with A = half_width_x_m and B / 2 = half_width_y_m (derivation §20.3). Yaw is held.
 // Defaults A = 1 m, B / 2 = 0.5 m (a 2 m by 1 m eight), w = 0.5 rad/s, period 4 pi s:
 //   peak speed w sqrt(A^2 + 4 (B/2)^2) = 0.707 m/s (at the crossing),
-//   peak acceleration 17/8 w^2 = 0.531 m/s^2 (at sin^2(w tau) = 17/32),
-// against the helix's 0.51 m/s and 0.25 m/s^2. The start ramp stays below both peaks.
+//   peak acceleration 17/8 A w^2 = 0.531 m/s^2 (for A = 2 (B/2), at sin^2(w tau) = 17/32),
+// 1.4 and 2.1 times the helix's 0.51 m/s and 0.25 m/s^2. With the default 4 s start ramp
+// neither peak is exceeded (0.517 m/s^2 at most during the ramp).
 #pragma once
 
 #include "firmware/guidance/periodic_phase.hpp"
