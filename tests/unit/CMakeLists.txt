@@ -10,10 +10,13 @@ add_executable(core_tests
   harmonic_disturbance_observer_test.cpp
   hdo_constant_mode_test.cpp
   higher_order_sliding_mode_observer_test.cpp
+  minimum_jerk_path_test.cpp
   ndi_attitude_law_test.cpp
   observer_gap_and_gate_test.cpp
   ppc_position_law_test.cpp
   prescribed_performance_test.cpp
+  reference_kind_test.cpp
+  reference_trajectory_test.cpp
   rotor_mixer_test.cpp
   scalar_math_test.cpp
   thrust_vector_inversion_test.cpp
