@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "firmware/app/flight_controller.hpp"
-#include "firmware/guidance/helix_trajectory.hpp"
+#include "firmware/guidance/reference_trajectory.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
@@ -82,8 +82,26 @@ RunSummary fly_as(const FlightSpec& spec) {
   }
   VehicleSimulation vehicle(spec.scenario, QuadrotorPlant::paper_initial_state(), kTick_s, spec.plant_step_s);
 
-  const fc::HelixTrajectory<T> helix_for_controller{};
-  const fc::HelixTrajectory<double> helix_truth{};
+
+  const fc::VehicleState<double> start = QuadrotorPlant::paper_initial_state();
+  fc::ReferenceTrajectory<T> reference_for_controller;
+  fc::ReferenceTrajectory<double> reference_truth;
+  {
+    typename fc::ReferenceTrajectory<T>::Params p{};
+    p.kind = spec.reference;
+    p.start_position_m = fc::Vec3<T>(static_cast<T>(start.position_m[0]), static_cast<T>(start.position_m[1]),
+                                     static_cast<T>(start.position_m[2]));
+    fc::ReferenceTrajectory<double>::Params q{};
+    q.kind = spec.reference;
+    q.start_position_m = fc::Vec3<double>(start.position_m[0], start.position_m[1], start.position_m[2]);
+    if (reference_for_controller.configure(p) != fc::ReferenceTrajectory<T>::ConfigureResult::kOk ||
+        reference_truth.configure(q) != fc::ReferenceTrajectory<double>::ConfigureResult::kOk) {
+      std::fprintf(stderr, "reference rejected its configuration\n");
+      RunSummary failed;
+      failed.finite = false;
+      return failed;
+    }
+  }
   const EnvelopeSpec envelope = envelope_of(spec);
   RunMetrics metrics(envelope, kWindowStart_s, kWindowEnd_s, spec.duration_s - kFinalWindowLength_s,
                      spec.duration_s, spec.tilt_limit_deg);
@@ -96,7 +114,7 @@ RunSummary fly_as(const FlightSpec& spec) {
     const fc::VehicleState<double> truth = vehicle.truth();
     const fc::VehicleState<double> sensed = vehicle.measure();
     const fc::VehicleState<T> measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
-    const fc::RotorCommand<T> command = controller->tick(measured, helix_for_controller.sample(static_cast<T>(t_s)));
+    const fc::RotorCommand<T> command = controller->tick(measured, reference_for_controller.sample(static_cast<T>(t_s)));
 
     fc::RotorCommand<double> applied;
     if (spec.through_can_codec) {
@@ -106,7 +124,7 @@ RunSummary fly_as(const FlightSpec& spec) {
     }
     std::array<double, 4> speeds{};
     for (std::size_t i = 0; i < 4; ++i) speeds[i] = applied.rotor_speed_rad_s[i];
-    const fc::PositionReference<double> ref = helix_truth.sample(t_s);
+    const fc::PositionReference<double> ref = reference_truth.sample(t_s);
     std::array<double, 3> error{};
     for (std::size_t i = 0; i < 3; ++i) error[i] = truth.position_m[i] - ref.position_m[static_cast<int>(i)];
     metrics.add_sample(t_s, error, truth.euler_rad, speeds);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "firmware/app/flight_controller_config.hpp"
+#include "firmware/guidance/reference_kind.hpp"
 #include "sil/plant/disturbances.hpp"
 #include "sil/plant/vehicle_scenario.hpp"
 
@@ -30,6 +31,9 @@ struct FlightSpec {
   double tilt_limit_deg = 45.0;
   double plant_step_s = 0.25e-3;
   ControllerProfile profile = ControllerProfile::kPaper;
+  /// The paper's helix (fixed in space), or a reference that starts from rest where the
+  /// vehicle starts (the paper's initial position, before the scenario's offset).
+  fc::ReferenceKind reference = fc::ReferenceKind::kPaperHelix;
   /// The vehicle, its rotors, disturbances, wind, sensing, faults and initial offset; the
   /// default is the paper's experiment.
   VehicleScenario scenario{};

@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
         r.spec.duration_s = o.duration_s;
         r.spec.tilt_limit_deg = o.tilt_limit_deg;
         r.spec.profile = o.scenario.profile;
+        r.spec.reference = o.scenario.reference;
         r.spec.scenario = o.scenario.scenario;
         r.spec.scenario.disturbances.torque_reading = o.torque_reading;
         r.spec.log_every_ticks = o.log_every;

@@ -75,6 +75,7 @@ std::string triple(const std::array<double, 3>& v) { return number(v[0]) + "," +
 const char* scenario_option_usage() {
   return "  scenario (docs/plant-realism.md; every effect off by default = the paper's experiment):\n"
          "    --config paper|flight          controller configuration (default paper)\n"
+         "    --reference paper-helix|helix|lemniscate|hover|waypoints   (default paper-helix)\n"
          "    --sensor-profile ideal|mocap|harsh\n"
          "    --position-noise-m S  --velocity-noise-m-s S  --attitude-noise-deg S  --rate-noise-deg-s S\n"
          "    --sensor-latency-ms MS  --sensor-period-ms MS      (overrides of the profile's values)\n"
@@ -92,7 +93,9 @@ OptionResult apply_scenario_option(std::string_view name, std::string_view value
   SensorProfile& sensors = s.sensors;
   double v = 0.0;
   bool ok = true;
-  if (name == "--config") {
+  if (name == "--reference") {
+    ok = fc::parse_reference_kind(value, spec.reference);
+  } else if (name == "--config") {
     ok = value == "paper" || value == "flight";
     if (ok) spec.profile = value == "paper" ? ControllerProfile::kPaper : ControllerProfile::kFlight;
   } else if (name == "--sensor-profile") {
@@ -171,7 +174,8 @@ OptionResult apply_scenario_option(std::string_view name, std::string_view value
 
 void write_scenario_json(std::FILE* f, const FlightSpec& spec) {
   const VehicleScenario& s = spec.scenario;
-  std::fprintf(f, "{\"config\": \"%s\", \"seed\": %llu, \"sensors\": {", profile_name(spec.profile),
+  std::fprintf(f, "{\"config\": \"%s\", \"reference\": \"%s\", \"seed\": %llu, \"sensors\": {",
+               profile_name(spec.profile), std::string(fc::reference_kind_name(spec.reference)).c_str(),
                static_cast<unsigned long long>(s.seed));
   put_channel(f, "position_m", s.sensors.position_m);
   std::fputs(", ", f);
@@ -229,7 +233,8 @@ void write_scenario_json(std::FILE* f, const FlightSpec& spec) {
 std::string scenario_command_line(const FlightSpec& spec) {
   const VehicleScenario& s = spec.scenario;
   const SensorProfile& p = s.sensors;
-  std::string out = std::string("--config ") + profile_name(spec.profile);
+  std::string out = std::string("--config ") + profile_name(spec.profile) + " --reference " +
+                    std::string(fc::reference_kind_name(spec.reference));
   auto add = [&out](const char* name, const std::string& value) { out += std::string(" ") + name + " " + value; };
   // The noise is written channel by channel so that a non-named profile reproduces too;
   // biases come only from named profiles, so the profile is named first when it matches one.

@@ -199,6 +199,11 @@ void QuadrotorPlant::set_rotor_speeds(const fc::RotorCommand<double>& command) {
   if (!has_rotor_dynamics()) rotor_speed_ = applied_;
 }
 
+void QuadrotorPlant::spin_rotors_at(const fc::RotorCommand<double>& speeds) {
+  set_rotor_speeds(speeds);
+  rotor_speed_ = applied_;
+}
+
 void QuadrotorPlant::set_external_force_N(const std::array<double, 3>& force_N) {
   for (std::size_t i = 0; i < 3; ++i) external_force_N_[i] = std::isfinite(force_N[i]) ? force_N[i] : 0.0;
 }

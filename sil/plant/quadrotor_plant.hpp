@@ -42,6 +42,10 @@ class QuadrotorPlant {
   /// a NaN entry is treated as 0 (rotor stopped) and counted in rejected_command_count().
   void set_rotor_speeds(const fc::RotorCommand<double>& command);
 
+  /// Sets the rotors' present speed and command at once (a vehicle that starts in flight
+  /// with lagged rotors; ideal rotors take the next command anyway).
+  void spin_rotors_at(const fc::RotorCommand<double>& speeds);
+
   /// An external force (N, inertial frame: wind) held from now until the next call, added
   /// to the paper's F_d. Non-finite entries are treated as 0.
   void set_external_force_N(const std::array<double, 3>& force_N);

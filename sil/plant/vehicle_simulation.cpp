@@ -38,6 +38,15 @@ VehicleSimulation::VehicleSimulation(const VehicleScenario& scenario, const fc::
     initial.velocity_m_s[i] += scenario.initial_velocity_m_s[i];
   }
   plant_.reset(initial, 0.0);
+  if (scenario.rotor_time_constant_s > 0.0 || scenario.rotor_accel_limit_rad_s2 > 0.0) {
+    // Lagged rotors start at hover speed: the vehicle is flying when the run begins, not
+    // sitting on stopped rotors that need tens of ms to spin up (the paper's ideal rotors
+    // reach any command at once, so there the start does not matter).
+    const PlantParams& p = plant_.params();
+    fc::RotorCommand<double> hover;
+    hover.rotor_speed_rad_s.fill(std::sqrt(p.mass_kg * p.gravity_m_s2 / (4.0 * p.lift_coeff_N_s2)));
+    plant_.spin_rotors_at(hover);
+  }
 }
 
 bool VehicleSimulation::at(double event_s) const {
