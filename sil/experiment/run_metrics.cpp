@@ -15,6 +15,7 @@ RunMetrics::RunMetrics(const EnvelopeSpec& envelope, double window_start_s, doub
 
 void RunMetrics::add_sample(double t_s, const std::array<double, 3>& error_m, const std::array<double, 3>& euler_rad,
                             const std::array<double, 4>& rotor_speed_rad_s) {
+  if (t_s <= window_start_s_) window_started_ = true;
   ++samples_;
   s_.final_time_s = t_s;
   bool violated = false;
@@ -53,6 +54,8 @@ void RunMetrics::add_sample(double t_s, const std::array<double, 3>& error_m, co
 
 RunSummary RunMetrics::summary() const {
   RunSummary out = s_;
+  // 1 us of slack: t_s is a tick count times 1 ms in floating point.
+  out.window_flown = window_started_ && samples_ > 0 && s_.final_time_s >= window_end_s_ - 1e-6;
   for (std::size_t i = 0; i < 3; ++i) {
     out.rms_err_m[i] = samples_ > 0 ? std::sqrt(sum_sq_[i] / static_cast<double>(samples_)) : 0.0;
   }

@@ -18,7 +18,10 @@ struct EnvelopeSpec {
 };
 
 struct RunSummary {
+  /// Valid only when window_flown: the run sampled the window from its start to its end
+  /// (a shorter run has no window metrics; reports write null / "not flown", never 0).
   std::array<double, 3> max_abs_err_window_m{};
+  bool window_flown = false;
   std::array<double, 3> rms_err_m{};
   std::uint64_t envelope_violations = 0;
   std::array<std::optional<double>, 3> first_violation_s{};
@@ -50,6 +53,7 @@ class RunMetrics {
   std::uint64_t samples_ = 0;
   double rotor_min_ = 1e300;
   double rotor_max_ = -1e300;
+  bool window_started_ = false;  ///< a sample at or before the window's start
 };
 
 }  // namespace sil

@@ -68,8 +68,12 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
                  !r.spec.through_can_codec ? "none" : r.spec.classic_state_codec ? "classic" : "fd",
                  r.spec.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
                                                                                          : "angular-acceleration");
-    put_array(f, s.max_abs_err_window_m);
-    std::fprintf(f, ", \"rms_err_m\": ");
+    if (s.window_flown) {
+      put_array(f, s.max_abs_err_window_m);
+    } else {
+      std::fputs("null", f);  // the run ended before the window did
+    }
+    std::fprintf(f, ", \"window_flown\": %s, \"rms_err_m\": ", s.window_flown ? "true" : "false");
     put_array(f, s.rms_err_m);
     std::fprintf(f, ",\n   \"envelope_violations\": %llu, \"first_violation_s\": [",
                  static_cast<unsigned long long>(s.envelope_violations));
@@ -118,10 +122,16 @@ void print_table(const std::vector<RunRecord>& runs) {
     std::snprintf(first, sizeof first, "%s %s %s", parts[0], parts[1], parts[2]);
     const bool band_ok = s.max_abs_err_window_m[0] < 0.01 && s.max_abs_err_window_m[1] < 0.01 &&
                          s.max_abs_err_window_m[2] < 0.01;
-    std::printf("%-13s %-6s %-8s | %7.2f %7.2f %7.2f %s | %7.1f %7.1f %7.1f  | %-9llu %-22s | %5.1f %-6s\n",
+    char window[40];
+    if (s.window_flown) {
+      std::snprintf(window, sizeof window, "%7.2f %7.2f %7.2f %s", 1e3 * s.max_abs_err_window_m[0],
+                    1e3 * s.max_abs_err_window_m[1], 1e3 * s.max_abs_err_window_m[2], band_ok ? "in " : "OUT");
+    } else {
+      std::snprintf(window, sizeof window, "%-26s", "not flown");
+    }
+    std::printf("%-13s %-6s %-8s | %s | %7.1f %7.1f %7.1f  | %-9llu %-22s | %5.1f %-6s\n",
                 std::string(fc::position_law_name(r.spec.controller)).c_str(), precision_name(r.spec.precision),
-                envelope_name(r.spec.envelope), 1e3 * s.max_abs_err_window_m[0], 1e3 * s.max_abs_err_window_m[1],
-                1e3 * s.max_abs_err_window_m[2], band_ok ? "in " : "OUT", 1e3 * s.rms_err_m[0], 1e3 * s.rms_err_m[1],
+                envelope_name(r.spec.envelope), window, 1e3 * s.rms_err_m[0], 1e3 * s.rms_err_m[1],
                 1e3 * s.rms_err_m[2], static_cast<unsigned long long>(s.envelope_violations), first, s.max_tilt_deg,
                 s.finite ? "yes" : "NO");
   }

@@ -30,6 +30,13 @@
 // armed the command is 0 rad/s on every rotor (the image's stop command). Every entry into
 // armed starts a new flight: controller reset, flight time and reference restart at 0.
 //
+// Controller log (docs/flight-log.md): after every tick that ran the position loop, the
+// tick pushes one ControllerLogRecord (FlightController::status(), the rotor command and
+// the sample time of the state it used) into a fixed-capacity lock-free ring; the run
+// loop drains the ring into DIR/controller_log.csv between ticks. A full ring drops the
+// record and counts it (controller_log.dropped in fc_node.json); a log that cannot be
+// written does not stop the flight (controller_log.open_failed / write_errors).
+//
 // The tick loops allocate nothing and do no stream I/O: all buffers are sized before.
 #include <algorithm>
 #include <array>
@@ -47,11 +54,14 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "firmware/app/controller_log_record.hpp"
 #include "firmware/app/flight_controller.hpp"
+#include "firmware/app/spsc_ring.hpp"
 #include "firmware/app/stm32f405/arming.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
+#include "firmware/app/linux/controller_log_writer.hpp"
 #include "firmware/app/linux/state_link.hpp"
 #include "hal/linux/batch_scheduling.hpp"
 #include "hal/linux/command_line.hpp"
@@ -74,6 +84,10 @@ constexpr std::uint32_t kLockstepSliceUs = 5'000;      // idle check while waiti
 constexpr std::uint64_t kIdleExitUs = 3'000'000;       // no state this long after having had one: exit
 constexpr std::uint64_t kStartupExitUs = 30'000'000;   // never any state: give up
 constexpr std::uint32_t kPeriodUs = 1000;
+// 1024 records = 5.1 s of the 200 Hz position loop: the run loop drains every tick, so
+// the ring fills only when the writer stalls that long.
+constexpr std::size_t kControllerLogCapacity = 1024;
+constexpr const char* kControllerLogName = "controller_log.csv";
 
 struct Options : fc::hal::linux_host::SilNodeOptions {
   bool use_double = false;
@@ -160,6 +174,12 @@ class FcNode {
       return 1;
     }
     controller_ = std::make_unique<fc::FlightController<T>>();
+    ::mkdir(options_.out_dir.c_str(), 0755);
+    if (!log_writer_.open(options_.out_dir + "/" + kControllerLogName)) {
+      std::fprintf(stderr, "fc_node: cannot write %s/%s (%s); flying without the controller log\n",
+                   options_.out_dir.c_str(), kControllerLogName, std::strerror(errno));
+      log_open_failed_ = true;
+    }
     fc::FlightControllerConfig<T> config;
     config.position_law = fc::PositionLawKind::kPpcNdicHdo;
     config.set_decay_rates(fc::FlightControllerConfig<T>::kFeasibleDecayRates);
@@ -172,8 +192,11 @@ class FcNode {
     jitter_us_.assign(options_.lockstep ? 0U : capacity, 0U);
     read_proc_can_stats(proc_rx_start_);
     start_us_ = clock_.now_us();
+    position_divider_ = static_cast<std::uint64_t>(config.position_divider);
     const int rc = options_.lockstep ? run_lockstep() : run_realtime();
     end_us_ = clock_.now_us();
+    drain_log();
+    log_writer_.close();
     read_proc_can_stats(proc_rx_end_);
     write_json();
     return rc;
@@ -216,6 +239,12 @@ class FcNode {
       const T t = static_cast<T>(static_cast<double>(flight_tick_) * 0.001);
       const fc::RotorCommand<T> c = controller_->tick(s, helix_.sample(t));
       for (std::size_t i = 0; i < 4; ++i) command.rotor_speed_rad_s[i] = static_cast<float>(c.rotor_speed_rad_s[i]);
+      if (flight_tick_ % position_divider_ == 0) {
+        // The state this tick used is the link's newest valid sample (in lockstep also
+        // when this tick answers an invalid one).
+        log_ring_.push(fc::make_controller_log_record(controller_->status(), link_.latest_sample_time_us(),
+                                                      static_cast<std::uint32_t>(flight_tick_), c));
+      }
       ++flight_tick_;
       ++armed_ticks_;
     } else {
@@ -226,6 +255,9 @@ class FcNode {
     send_command(command, command_transfer_id);
     ++ticks_;
   }
+
+  // The ring's consumer: between ticks, never inside one.
+  void drain_log() { fc::app::linux_node::drain_controller_log(log_ring_, log_writer_, log_scratch_); }
 
   void send_command(const fc::RotorCommand<float>& command, std::uint8_t transfer_id) {
     fc::protocol::RawCommandEncodeFlags flags;
@@ -284,6 +316,7 @@ class FcNode {
     bool ticked_any = false;
     std::uint64_t ticked_sample_us = 0;  // the plant's sample time of our last tick
     while (flight_tick_ < flight_ticks_target_) {
+      drain_log();
       have_invalid_sample_ = false;
       const std::size_t n = bus_.receive_batch_wait(frames_.data(), timestamps_.data(), frames_.size(), kLockstepSliceUs);
       const bool valid = n > 0 && feed(n);
@@ -354,6 +387,7 @@ class FcNode {
       own_transfer_id_ = fc::protocol::next_transfer_id(own_transfer_id_);
       const std::uint64_t done = clock_.now_us();
       if (done > expected + kPeriodUs) ++deadline_misses_;
+      drain_log();  // after the deadline check: the log's I/O is not the tick's work
       if (last_state_us != 0 && now > last_state_us + kIdleExitUs) {
         ended_by_ = "state-timeout";
         missed_expirations_ = timer.missed();
@@ -456,6 +490,12 @@ class FcNode {
                  first_state_us_ != 0 ? static_cast<double>(first_state_us_ > start_us_ ? first_state_us_ - start_us_ : 0U) * 1e-6
                                       : -1.0,
                  options_.transfer_id_timeout_us);
+    std::fprintf(f, " \"controller_log\": {\"file\": %s%s%s, \"open_failed\": %s, \"records\": %llu, \"dropped\": %u,"
+                 " \"write_errors\": %llu, \"ring_capacity\": %zu, \"every_ticks\": %llu},\n",
+                 log_open_failed_ ? "" : "\"", log_open_failed_ ? "null" : kControllerLogName, log_open_failed_ ? "" : "\"",
+                 log_open_failed_ ? "true" : "false", static_cast<unsigned long long>(log_writer_.records_written()),
+                 log_ring_.dropped(), static_cast<unsigned long long>(log_writer_.write_errors()),
+                 log_ring_.capacity(), static_cast<unsigned long long>(position_divider_));
     std::fprintf(f, " \"wall_s\": %.3f", static_cast<double>(end_us_ - start_us_) * 1e-6);
     if (!options_.lockstep) {
       const Percentiles p = percentiles(jitter_us_, jitter_count_);
@@ -472,6 +512,11 @@ class FcNode {
   SocketCanBus bus_;
   LinuxMonotonicClock clock_;
   std::unique_ptr<fc::FlightController<T>> controller_;
+  std::uint64_t position_divider_ = 5;
+  fc::SpscRing<fc::ControllerLogRecord<T>, kControllerLogCapacity> log_ring_{};
+  fc::ControllerLogRecord<T> log_scratch_{};
+  fc::app::linux_node::ControllerLogWriter log_writer_;
+  bool log_open_failed_ = false;
   StateLink<T> link_;
   fc::RotorCommand<float> last_command_{};
   ArmingStateMachine arming_{};
