@@ -30,3 +30,11 @@ add_test(NAME hal_socketcan
   COMMAND ${PROJECT_SOURCE_DIR}/sil/vcan/with_vcan --timeout 120 --
           ${CMAKE_CURRENT_SOURCE_DIR}/hal_linux/run_in_vcan.sh $<TARGET_FILE:socketcan_bus_tests>)
 set_tests_properties(hal_socketcan PROPERTIES TIMEOUT 200 RUN_SERIAL TRUE)
+
+# ./tools/sim's SIL path from a build without can_record (as on a fresh clone): every
+# output it announces exists and is not empty, can.log decodes, the controller log's HDO
+# estimate equals the in-process twin's (needs tools/bootstrap sil). RUN_SERIAL: it
+# deletes and rebuilds can_record in this build tree.
+add_test(NAME sim_outputs COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sim_outputs.sh)
+set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIM_BUILD_DIR=${CMAKE_BINARY_DIR};FC_SIM_OUT=${CMAKE_BINARY_DIR}/sim_outputs_test")
