@@ -5,7 +5,9 @@
 #include <memory>
 #include <vector>
 
+#include "firmware/app/controller_log_record.hpp"
 #include "firmware/app/flight_controller.hpp"
+#include "firmware/app/spsc_ring.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "sil/experiment/closed_loop_flight.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
@@ -88,6 +90,43 @@ void BM_TickWithPositionLoop(benchmark::State& state) {
   run_ticks<T>(state, 1);
 }
 
+/// fc_node's per-tick controller work (1 kHz tick, position loop every 5th) without and
+/// with the controller log's push (record from status() into the SPSC ring, as fc_node
+/// does). The consumer's drain is the writer's work, not the tick's: it runs with the
+/// timer paused, once per ring's worth of records.
+template <typename T, bool kWithLog>
+void BM_FcNodeTick(benchmark::State& state) {
+  const Converted<T>& data = converted<T>();
+  fc::FlightControllerConfig<T> config;
+  auto controller = std::make_unique<fc::FlightController<T>>();
+  controller->configure(config);
+  using Ring = fc::SpscRing<fc::ControllerLogRecord<T>, 1024>;
+  auto ring = std::make_unique<Ring>();
+  fc::ControllerLogRecord<T> drained{};
+  const auto divider = static_cast<std::size_t>(config.position_divider);
+  std::size_t k = 0;
+  std::uint64_t sample_time_us = 0;
+  for (auto _ : state) {
+    const fc::RotorCommand<T> command = controller->tick(data.states[k], data.references[k]);
+    benchmark::DoNotOptimize(command);
+    if constexpr (kWithLog) {
+      if (k % divider == 0) {
+        ring->push(fc::make_controller_log_record(controller->status(), sample_time_us,
+                                                  static_cast<std::uint32_t>(k), command));
+        if (ring->size() == Ring::capacity()) {
+          state.PauseTiming();
+          while (ring->pop(drained)) benchmark::DoNotOptimize(drained);
+          state.ResumeTiming();
+        }
+      }
+    }
+    sample_time_us += 1000;
+    if (++k == data.states.size()) k = 0;
+  }
+  if constexpr (kWithLog) state.counters["dropped"] = static_cast<double>(ring->dropped());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 void BM_InProcessFlight30s(benchmark::State& state) {
   sil::FlightSpec spec;
   spec.precision = state.range(0) == 0 ? sil::Precision::kFloat : sil::Precision::kDouble;
@@ -102,6 +141,10 @@ BENCHMARK(BM_AttitudeTick<float>);
 BENCHMARK(BM_AttitudeTick<double>);
 BENCHMARK(BM_TickWithPositionLoop<float>);
 BENCHMARK(BM_TickWithPositionLoop<double>);
+BENCHMARK(BM_FcNodeTick<float, false>);
+BENCHMARK(BM_FcNodeTick<float, true>);
+BENCHMARK(BM_FcNodeTick<double, false>);
+BENCHMARK(BM_FcNodeTick<double, true>);
 BENCHMARK(BM_InProcessFlight30s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace

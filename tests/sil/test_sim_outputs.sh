@@ -103,7 +103,11 @@ def table(directory):
     with open(os.path.join(directory, "ppc-ndic-hdo_float_feasible.csv")) as f:
         r = csv.DictReader(f)
         return r.fieldnames, {round(float(x["t_s"]), 4): x for x in r}
-fields, sil = table(out)
+try:
+    fields, sil = table(out)
+except OSError as exc:
+    fields, sil = [], {}
+    print("info: CSV: %s" % exc)
 est = ("fdx_est_N", "fdy_est_N", "fdz_est_N")
 check("CSV: the HDO estimate columns are present and not zero",
       all(c in fields for c in est) and any(abs(float(r["fdx_est_N"] or 0)) > 1e-3 for r in sil.values()))

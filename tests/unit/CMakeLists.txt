@@ -3,6 +3,7 @@ add_executable(core_tests
   arming_and_handoff_test.cpp
   attitude_command_filter_test.cpp
   attitude_kinematics_test.cpp
+  controller_log_test.cpp
   extended_state_observer_test.cpp
   flight_controller_test.cpp
   harmonic_disturbance_observer_test.cpp
