@@ -399,9 +399,15 @@ def plot_disturbances(runs, tag, path, t_range):
         ests = []
         for r in observed:
             if r.has("t_s", ecol):
+                # In the SIL the estimate is fc_node's own log, joined by sample time.
+                source = ", fc_node's log over CAN" if r.meta.get("transport") == "socketcan" else ""
                 ax.plot(r["t_s"], r[ecol], color=r.color, lw=1.0,
-                        label=f"{r.controller} ({OBSERVER[r.controller]} estimate)")
+                        label=f"{r.controller} ({OBSERVER[r.controller]} estimate{source})")
                 ests.append(r[ecol])
+            elif a == AXES[0]:
+                # No process logged it: say so, never draw it as zero.
+                ax.text(0.01, 0.95, f"{r.controller}: no estimate logged", transform=ax.transAxes,
+                        va="top", fontsize=8)
         for k, (t, y) in enumerate(truths):
             ax.plot(t, y, color="k", lw=1.4, label="true $F_d$" if k == 0 else None)
         robust_ylim(ax, [y for _, y in truths], ests + [y for _, y in truths])

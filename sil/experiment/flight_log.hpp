@@ -16,8 +16,12 @@ namespace sil {
 
 class FlightLog {
  public:
+  /// Which columns a process can fill: the in-process run knows the controller's status;
+  /// the SIL plant knows only the truth (no attitude-command or estimate columns at all,
+  /// rather than zeros; run_sil adds them from fc_node's controller log).
+  enum class Columns { kTruthAndController, kTruthOnly };
   /// An empty path or every_ticks <= 0 makes a log that writes nothing.
-  FlightLog(const std::string& path, int every_ticks);
+  FlightLog(const std::string& path, int every_ticks, Columns columns = Columns::kTruthAndController);
   ~FlightLog();
   FlightLog(const FlightLog&) = delete;
   FlightLog& operator=(const FlightLog&) = delete;
@@ -57,6 +61,7 @@ class FlightLog {
 
   std::FILE* file_ = nullptr;
   std::uint64_t every_ticks_ = 1;
+  Columns columns_ = Columns::kTruthAndController;
 };
 
 }  // namespace sil

@@ -21,9 +21,10 @@
 // valid state and sends 0 rad/s until then). That command is the command of flight tick 0,
 // so the flight matches the in-process one tick for tick.
 //
-// Metrics (sil::RunMetrics) come from the TRUE state; the CSV has sil::FlightLog's columns.
-// The plant does not know the controller's attitude command or disturbance estimate: those
-// columns (phi_ref.., fd*_est) are 0.
+// Metrics (sil::RunMetrics) come from the TRUE state; the CSV has sil::FlightLog's truth
+// columns only: the plant does not know the controller's attitude command or disturbance
+// estimate, so it writes no such columns (sil/run_sil joins them from fc_node's
+// controller log by sample time).
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -168,7 +169,8 @@ class PlantNode {
       return 1;
     }
     ::mkdir(options_.out_dir.c_str(), 0755);
-    sil::FlightLog log(options_.log_every > 0 ? options_.out_dir + "/" + csv_name() : std::string(), options_.log_every);
+    sil::FlightLog log(options_.log_every > 0 ? options_.out_dir + "/" + csv_name() : std::string(), options_.log_every,
+                       sil::FlightLog::Columns::kTruthOnly);
     plant_.reset(sil::QuadrotorPlant::paper_initial_state(), 0.0);
     flight_ticks_ = static_cast<std::uint64_t>(std::llround(options_.duration_s / kDt_s));
     command_timeout_ticks_ = options_.command_timeout_ms;  // 1 tick = 1 ms
@@ -179,7 +181,7 @@ class PlantNode {
       return 1;
     }
     start_us_ = clock_.now_us();
-    const fc::FlightControllerStatus<float> no_status{};  // the plant does not know the controller's view
+    const fc::FlightControllerStatus<float> no_status{};  // not written (Columns::kTruthOnly)
     int rc = 0;
     for (;;) {
       if (!options_.lockstep) {
