@@ -76,6 +76,15 @@ check("can.log decodes with canlog_decode: every frame, nothing rejected",
       and log.get("commands_rejected") == 0 and log.get("state_transfers_accepted") == plant.get("states_sent"),
       "exit %d, %s of %s frames, states %s of %s, rejected %s/%s" % (decode.returncode, log.get("frames"), sent,
       log.get("state_transfers_accepted"), plant.get("states_sent"), log.get("state_rejected"), log.get("commands_rejected")))
+# can-utils' own parser (log2asc reads the log as canplayer does): one frame per line.
+import shutil
+if shutil.which("log2asc"):
+    asc = subprocess.run(["log2asc", "-I", os.path.join(out, "can.log"), "vcan0"], capture_output=True, text=True)
+    frames = sum(1 for line in asc.stdout.splitlines() if " Rx " in line)
+    check("can.log parses with can-utils (log2asc, canplayer's format): every frame", asc.returncode == 0 and frames == sent,
+          "exit %d, %d of %d frames" % (asc.returncode, frames, sent))
+else:
+    print("info: log2asc (can-utils) not installed: can-utils parse not checked")
 check("bus load from the recording, not the fallback", run.get("bus_load_source") == "can.log", str(run.get("bus_load_source")))
 
 # The controller log: one record per position-loop tick (200 Hz) of the whole flight, none
