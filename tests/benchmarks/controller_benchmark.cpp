@@ -127,6 +127,32 @@ void BM_FcNodeTick(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+/// The log's cost alone, once per position tick: build the record from a flown
+/// controller's status() and push it (drain paused, as above).
+template <typename T>
+void BM_ControllerLogPush(benchmark::State& state) {
+  const Converted<T>& data = converted<T>();
+  auto controller = std::make_unique<fc::FlightController<T>>();
+  controller->configure(fc::FlightControllerConfig<T>{});
+  for (std::size_t k = 0; k < 1000; ++k) controller->tick(data.states[k], data.references[k]);
+  const fc::RotorCommand<T> command = controller->tick(data.states[1000], data.references[1000]);
+  using Ring = fc::SpscRing<fc::ControllerLogRecord<T>, 1024>;
+  auto ring = std::make_unique<Ring>();
+  fc::ControllerLogRecord<T> drained{};
+  std::uint64_t sample_time_us = 0;
+  for (auto _ : state) {
+    ring->push(fc::make_controller_log_record(controller->status(), sample_time_us, 0U, command));
+    sample_time_us += 5000;
+    if (ring->size() == Ring::capacity()) {
+      state.PauseTiming();
+      while (ring->pop(drained)) benchmark::DoNotOptimize(drained);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["record_bytes"] = static_cast<double>(sizeof(fc::ControllerLogRecord<T>));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 void BM_InProcessFlight30s(benchmark::State& state) {
   sil::FlightSpec spec;
   spec.precision = state.range(0) == 0 ? sil::Precision::kFloat : sil::Precision::kDouble;
@@ -145,6 +171,8 @@ BENCHMARK(BM_FcNodeTick<float, false>);
 BENCHMARK(BM_FcNodeTick<float, true>);
 BENCHMARK(BM_FcNodeTick<double, false>);
 BENCHMARK(BM_FcNodeTick<double, true>);
+BENCHMARK(BM_ControllerLogPush<float>);
+BENCHMARK(BM_ControllerLogPush<double>);
 BENCHMARK(BM_InProcessFlight30s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
