@@ -2,6 +2,7 @@
 add_executable(helix_flight_tests
   helix_bounds_test.cpp
   plant_step_test.cpp
+  run_metrics_window_test.cpp
 )
 target_link_libraries(helix_flight_tests PRIVATE sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(helix_flight_tests)
