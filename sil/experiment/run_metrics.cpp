@@ -21,6 +21,7 @@ RunMetrics::RunMetrics(const EnvelopeSpec& envelope, double window_start_s, doub
 
 void RunMetrics::add_sample(double t_s, const std::array<double, 3>& error_m, const std::array<double, 3>& euler_rad,
                             const std::array<double, 4>& rotor_speed_rad_s) {
+  if (t_s <= window_start_s_) window_started_ = true;
   ++samples_;
   s_.final_time_s = t_s;
   bool violated = false;
@@ -70,11 +71,13 @@ void RunMetrics::add_sample(double t_s, const std::array<double, 3>& error_m, co
 
 RunSummary RunMetrics::summary() const {
   RunSummary out = s_;
+  // 1 us of slack: t_s is a tick count times 1 ms in floating point.
+  out.window_flown = window_started_ && samples_ > 0 && s_.final_time_s >= window_end_s_ - 1e-6;
   for (std::size_t i = 0; i < 3; ++i) {
     out.rms_err_m[i] = samples_ > 0 ? std::sqrt(sum_sq_[i] / static_cast<double>(samples_)) : 0.0;
   }
   // A window is reported only if the flight covered it to its end.
-  if (samples_ > 0 && s_.final_time_s >= window_end_s_ - 1e-9) out.window_err_m = s_.max_abs_err_window_m;
+  if (out.window_flown) out.window_err_m = s_.max_abs_err_window_m;
   if (samples_ > 0 && final_window_start_s_ >= 0.0 && s_.final_time_s >= final_window_end_s_ - 1e-9) {
     out.final_window_err_m = final_window_max_;
   }

@@ -77,8 +77,12 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
                  !r.spec.through_can_codec ? "none" : r.spec.classic_state_codec ? "classic" : "fd",
                  r.spec.scenario.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
                                                                                          : "angular-acceleration");
-    put_optional_array(f, s.window_err_m);
-    std::fprintf(f, ", \"rms_err_m\": ");
+    if (s.window_flown) {
+      put_array(f, s.max_abs_err_window_m);
+    } else {
+      std::fputs("null", f);  // the run ended before the window did
+    }
+    std::fprintf(f, ", \"window_flown\": %s, \"rms_err_m\": ", s.window_flown ? "true" : "false");
     put_array(f, s.rms_err_m);
     std::fprintf(f, ",\n   \"envelope_violations\": %llu, \"first_violation_s\": [",
                  static_cast<unsigned long long>(s.envelope_violations));

@@ -4,6 +4,7 @@ add_executable(core_tests
   attitude_command_filter_test.cpp
   attitude_kinematics_test.cpp
   composite_ndi_position_law_test.cpp
+  controller_log_test.cpp
   extended_state_observer_test.cpp
   filtered_differentiator_test.cpp
   flight_controller_test.cpp
