@@ -3,3 +3,4 @@
 add_subdirectory(plant)
 add_subdirectory(experiment)
 add_subdirectory(nodes)
+add_subdirectory(campaign)
