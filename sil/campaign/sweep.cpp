@@ -15,10 +15,14 @@ namespace {
 /// A step's value inside the factor's range (a little slack for the sum of the steps).
 bool within(const SweepFactor& f, double v) { return v >= f.low_limit - 1e-9 && v <= f.high_limit + 1e-9; }
 
-FlightSpec step_spec(const CampaignSpec& campaign, const SweepFactor& factor, const SweepWalk& w, double value) {
-  FlightSpec spec = sweep_base_spec(campaign, campaign.controllers[w.controller], campaign.configs[w.config]);
-  factor.apply(spec, value);
-  return spec;
+/// False when the factor's option refuses the value (a step outside the option's range):
+/// the walk ends there rather than fly the base vehicle under the step's name.
+bool step_spec(const CampaignSpec& campaign, const SweepFactor& factor, const SweepWalk& w, double value,
+               FlightSpec& spec) {
+  spec = sweep_base_spec(campaign, campaign.controllers[w.controller], campaign.configs[w.config]);
+  if (factor.apply(spec, value)) return true;
+  std::fprintf(stderr, "sweep: %s = %g refused by its option; the walk ends there\n", factor.name, value);
+  return false;
 }
 
 }  // namespace
@@ -41,7 +45,7 @@ SweepResult run_sweep(const CampaignSpec& campaign, const SweepFactor& factor, u
   for (int direction : {1, -1}) {
     if (direction < 0 && !factor.both_directions) continue;
     for (std::size_t c = 0; c < campaign.controllers.size(); ++c) {
-      for (std::size_t k = 0; k < campaign.configs.size(); ++k) result.walks.push_back({c, k, direction, {}, {}, {}});
+      for (std::size_t k = 0; k < campaign.configs.size(); ++k) result.walks.push_back({c, k, direction, {}, {}, {}, false});
     }
   }
   // Every walk still going flies its next step; the steps of one round fly in parallel.
@@ -51,9 +55,14 @@ SweepResult run_sweep(const CampaignSpec& campaign, const SweepFactor& factor, u
     for (std::size_t w = 0; w < result.walks.size(); ++w) {
       const SweepWalk& walk = result.walks[w];
       const double value = sweep_value(factor, result.nominal, walk.direction, n);
-      if (walk.tumbles_at || !within(factor, value)) continue;
+      FlightSpec spec;
+      if (walk.tumbles_at || walk.ended || !within(factor, value)) continue;
+      if (!step_spec(campaign, factor, walk, value, spec)) {
+        result.walks[w].ended = true;
+        continue;
+      }
       active.push_back(w);
-      specs.push_back(step_spec(campaign, factor, walk, value));
+      specs.push_back(spec);
     }
     if (active.empty()) break;
     const std::string label = std::string(factor.name) + " step " + std::to_string(n);

@@ -28,6 +28,7 @@ struct SweepWalk {
   std::vector<SweepStep> steps;
   std::optional<double> breaks_at;  ///< first value with an envelope violation (or a non-finite run)
   std::optional<double> tumbles_at; ///< first value at which it tumbled (or went non-finite)
+  bool ended = false;               ///< a step's value was refused by the factor's option
 };
 
 struct SweepResult {

@@ -20,8 +20,9 @@ struct SweepFactor {
   double low_limit;
   double high_limit;
   /// Sets the factor in a spec through the same options helix_experiment takes, so that
-  /// the sweep's command lines reproduce each step.
-  void (*apply)(FlightSpec& spec, double value);
+  /// the sweep's command lines reproduce each step; false if the option refuses the value
+  /// (the spec is then left as it was).
+  bool (*apply)(FlightSpec& spec, double value);
 };
 
 const std::vector<SweepFactor>& sweep_factors();

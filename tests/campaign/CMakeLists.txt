@@ -3,6 +3,7 @@
 add_executable(campaign_tests
   campaign_draw_test.cpp
   campaign_statistics_test.cpp
+  sweep_test.cpp
 )
 target_link_libraries(campaign_tests PRIVATE sil_campaign GTest::gtest_main fc_warnings)
 gtest_discover_tests(campaign_tests)
