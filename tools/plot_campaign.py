@@ -57,6 +57,12 @@ def groups(summary):
     return [(c, k) for c in summary["controllers"] for k in summary["configs"]]
 
 
+def style(summary, c, k):
+    """One colour per controller, one line style per configuration (identical curves stay visible)."""
+    colour = f"C{summary['controllers'].index(c)}"
+    return {"color": colour, "linestyle": ["-", "--", ":"][summary["configs"].index(k) % 3]}
+
+
 def plot_cdf(out_dir, summary, rows, column, label):
     fig, ax = plt.subplots(figsize=(8, 5))
     for c, k in groups(summary):
@@ -65,7 +71,7 @@ def plot_cdf(out_dir, summary, rows, column, label):
         if not values:
             continue
         n = len(values)
-        ax.step(values, [(i + 1) / n for i in range(n)], where="post", label=f"{c} / {k}")
+        ax.step(values, [(i + 1) / n for i in range(n)], where="post", label=f"{c} / {k}", **style(summary, c, k))
     ax.axvline(0.01, color="k", linestyle=":", linewidth=1, label="0.01 m")
     ax.set_xscale("log")
     ax.set_xlabel(label)
