@@ -140,6 +140,8 @@ class FlightController {
   Vec3<T> gate_velocity_{Vec3<T>::Zero()};
   std::uint64_t gate_tick_ = 0;
   bool gate_armed_ = false;
+  Vec3<T> fused_attitude_error_{Vec3<T>::Zero()};
+  bool has_fused_attitude_error_ = false;
   int gate_consecutive_rejections_ = 0;
   Vec3<T> hosm_known_accel_{Vec3<T>::Zero()};       ///< e_ddot's known part for the next HOSM step.
   Vec3<T> previous_vehicle_accel_{Vec3<T>::Zero()};  ///< W I^-1 tau + f_A of the last interval.

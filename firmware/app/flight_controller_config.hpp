@@ -89,6 +89,10 @@ struct FlightControllerConfig {
   PositionObserverFeed position_observer_feed = PositionObserverFeed::kSetpoint;
   AttitudeRateSource attitude_rate_source = AttitudeRateSource::kObserver;
   bool hdo_constant_mode = false;
+  /// > 0: the attitude error the HOSM and the law see is a complementary blend of the
+  /// measured angles (low-passed with this time constant) and the integrated gyro rate error
+  /// (high-passed), so angle noise does not reach D_hat twice differentiated (section 21.5).
+  T attitude_error_fusion_time_constant_s = T(0);
   /// Nominal first-order time constant of the rotors, known to the controller (0: ideal).
   T rotor_time_constant_s = T(0);
   /// Observers do not integrate one step longer than this (0: no cap, the paper).
@@ -131,6 +135,7 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   // the lag model below made noisy flights diverge; both stay options, off here.
   c.position_observer_feed = PositionObserverFeed::kSetpoint;
   c.attitude_rate_source = AttitudeRateSource::kGyro;
+  c.attitude_error_fusion_time_constant_s = T(0.5);
   c.hdo_constant_mode = false;  // measured unstable with the setpoint feed (docs/derivation.md 21)
   c.rotor_time_constant_s = T(0);
   c.observer_max_step_s = T(0.02);

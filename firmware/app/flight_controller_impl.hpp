@@ -71,7 +71,8 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
   ppc_law_.configure({ndi, c.envelope, c.ppc_form, c.ppc_barrier_lambda_max});
   if (!(c.ppc_barrier_lambda_max > T(0)) || !(c.ppc_barrier_lambda_max < T(0.99)) ||
       !(c.rotor_time_constant_s >= T(0)) || !(c.observer_max_step_s >= T(0)) || !(c.max_velocity_jump_m_s >= T(0)) ||
-      !(c.max_position_jump_m >= T(0)) || c.gate_accept_after < 1) {
+      !(c.max_position_jump_m >= T(0)) || c.gate_accept_after < 1 ||
+      !(c.attitude_error_fusion_time_constant_s >= T(0))) {
     return ConfigureResult::kBadGain;
   }
   command_filter_.configure(c.command_filter);
@@ -111,6 +112,8 @@ void FlightController<T>::reset() {
   has_pending_observer_input_ = false;
   gate_armed_ = false;
   gate_consecutive_rejections_ = 0;
+  fused_attitude_error_.setZero();
+  has_fused_attitude_error_ = false;
   ppc_law_.reset_counters();
 }
 
@@ -276,6 +279,24 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
   const Vec3<T> inertia = detail::to_vec3(config_.vehicle.inertia_kg_m2);
   const Vec3<T> drift = attitude_drift(kin, body_rate, inertia);
 
+  // Complementary fusion of the attitude error (flight configuration): the gyro's rate error
+  // carries it from tick to tick, the measured angles pull it back with time constant T_f.
+  const Vec3<T> gyro_error_rate = kin.w * body_rate - cmd.rate_rad_s;
+  if (config_.attitude_error_fusion_time_constant_s > T(0)) {
+    if (!has_fused_attitude_error_) {
+      fused_attitude_error_ = error;
+      has_fused_attitude_error_ = true;
+    } else {
+      fused_attitude_error_ += dt * gyro_error_rate;
+      Vec3<T> innovation = error - fused_attitude_error_;
+      innovation[0] = math::wrap_pi(innovation[0]);
+      innovation[2] = math::wrap_pi(innovation[2]);
+      const T pull = math::clamp(dt / config_.attitude_error_fusion_time_constant_s, T(0), T(1));
+      fused_attitude_error_ += pull * innovation;
+    }
+    error = fused_attitude_error_;
+  }
+
   const bool composite = config_.position_law != PositionLawKind::kBndic;
   Vec3<T> error_rate;
   Vec3<T> disturbance = Vec3<T>::Zero();
@@ -286,7 +307,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
     } else {
       hosm_.update(error, hosm_known_accel_, dt);
     }
-    error_rate = config_.attitude_rate_source == AttitudeRateSource::kGyro ? Vec3<T>(kin.w * body_rate - cmd.rate_rad_s)
+    error_rate = config_.attitude_rate_source == AttitudeRateSource::kGyro ? gyro_error_rate
                                                                           : hosm_.error_rate_estimate_rad_s();
     disturbance = hosm_.lumped_disturbance_rad_s2();
   } else {
