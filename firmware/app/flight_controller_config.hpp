@@ -129,14 +129,19 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   FlightControllerConfig c;
   c.set_decay_rates(kFeasibleDecayRates);
   c.ppc_form = PpcLawForm::kBarrierGain;
-  c.ppc_barrier_lambda_max = T(0.866);  // beta_max = 4
+  // Chosen on 40 realistic campaign draws (docs/derivation.md 21.4): a stiffer barrier or a
+  // faster HDO holds more residual but tumbles more often with rotor lag beyond 25 ms.
+  c.ppc_barrier_lambda_max = T(0.7071);  // beta_max = 2
+  c.hdo_pole_rad_s = T(6);
   // Measured (docs/derivation.md 21.3): the measured-thrust feed makes the HDO estimate the
   // external force, but biased by any lift-coefficient error (5 % -> 22 mm on the helix), and
   // the lag model below made noisy flights diverge; both stay options, off here.
   c.position_observer_feed = PositionObserverFeed::kSetpoint;
   c.attitude_rate_source = AttitudeRateSource::kGyro;
   c.attitude_error_fusion_time_constant_s = T(0.5);
-  c.hdo_constant_mode = false;  // measured unstable with the setpoint feed (docs/derivation.md 21)
+  // The constant mode at p = 6 rad/s (at p = 10 it tumbled the nominal helix at ~7 s with
+  // the setpoint feed; docs/derivation.md 21.3).
+  c.hdo_constant_mode = true;
   c.rotor_time_constant_s = T(0);
   c.observer_max_step_s = T(0.02);
   c.max_velocity_jump_m_s = T(0.3);
