@@ -133,6 +133,10 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   // faster HDO holds more residual but tumbles more often with rotor lag beyond 25 ms.
   c.ppc_barrier_lambda_max = T(0.7071);  // beta_max = 2
   c.hdo_pole_rad_s = T(6);
+  // Attitude loop k_A1 = 2 q, k_A2 = q^2 at q = 4.5 rad/s (paper: 6): with 25-40 ms of rotor
+  // lag the faster loop tumbled 45 of 200 realistic draws at q = 8, 13 at q = 6, 3 here.
+  c.attitude_k_rate_1_s = Vec3<T>::Constant(T(9));
+  c.attitude_k_angle_1_s2 = Vec3<T>::Constant(T(20.25));
   // Measured (docs/derivation.md 21.3): the measured-thrust feed makes the HDO estimate the
   // external force, but biased by any lift-coefficient error (5 % -> 22 mm on the helix), and
   // the lag model below made noisy flights diverge; both stay options, off here.

@@ -11,3 +11,9 @@ gtest_discover_tests(campaign_tests)
 add_test(NAME campaign_small
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:campaign> ${CMAKE_BINARY_DIR}/campaign_test)
 set_tests_properties(campaign_small PROPERTIES TIMEOUT 180)
+
+# The flight configuration against the paper's on the same realistic draws (release only:
+# 24 draws x 2 controllers x 2 configurations of 30 s; tools/test skips it under sanitizers).
+add_test(NAME campaign_flight_vs_paper
+  COMMAND sh -c "$<TARGET_FILE:campaign> --runs 24 --seed 7 --controllers ndic-hdo,ppc-ndic-hdo --configs paper,flight --jobs 2 --out ${CMAKE_BINARY_DIR}/campaign_flight_vs_paper >/dev/null 2>&1 && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_flight_beats_paper.py ${CMAKE_BINARY_DIR}/campaign_flight_vs_paper/summary.json")
+set_tests_properties(campaign_flight_vs_paper PROPERTIES TIMEOUT 300)
