@@ -39,3 +39,9 @@ set_tests_properties(hal_socketcan PROPERTIES TIMEOUT 200 RUN_SERIAL TRUE)
 add_test(NAME sim_outputs COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sim_outputs.sh)
 set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "FC_SIM_BUILD_DIR=${CMAKE_BINARY_DIR};FC_SIM_OUT=${CMAKE_BINARY_DIR}/sim_outputs_test")
+
+# The SIL flies the flight configuration with mocap sensing and 20 ms of rotor lag applied
+# by the plant process, sample for sample equal to its in-process twin (needs tools/bootstrap sil).
+add_test(NAME sil_flight_config COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_flight_config.sh)
+set_tests_properties(sil_flight_config PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")

@@ -57,7 +57,9 @@
 #include "sil/experiment/closed_loop_flight.hpp"
 #include "sil/experiment/flight_log.hpp"
 #include "sil/experiment/summary_report.hpp"
+#include "sil/experiment/scenario_options.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
+#include "sil/plant/vehicle_simulation.hpp"
 
 namespace {
 
@@ -93,12 +95,16 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
   /// Sensor fault injection: from this flight time on, every state is sent with a NaN
   /// position (the encoder marks it invalid; the receiver must drop it). < 0: never.
   double invalid_state_after_s = -1.0;
+  /// The scenario options of helix_experiment (sensing, rotor lag, mismatch, wind, faults,
+  /// seed): the plant process applies them, so the SIL flies what the in-process run flies.
+  sil::FlightSpec scenario{};
 };
 
 void usage() {
   std::puts("usage: plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]\n"
             "                  [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]\n"
-            "                  [--invalid-state-after-s S]");
+            "                  [--invalid-state-after-s S] [scenario options]");
+  std::fputs(sil::scenario_option_usage(), stdout);
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -107,6 +113,8 @@ bool parse(int argc, char** argv, Options& o) {
   long n = 0;
   const bool ok = fc::hal::linux_host::parse_sil_node_command_line(argc, argv, usage, o, [&](std::string_view name,
                                                                                               std::string_view v) {
+    const sil::OptionResult scenario_option = sil::apply_scenario_option(name, v, o.scenario);
+    if (scenario_option != sil::OptionResult::kNotMine) return scenario_option == sil::OptionResult::kTaken;
     if (name == "--log-every") {
       if (!to_long(v, 0, 1'000'000, n)) return false;
       o.log_every = static_cast<int>(n);
@@ -138,7 +146,7 @@ class PlantNode {
  public:
   explicit PlantNode(const Options& o)
       : options_(o),
-        plant_(sil::PlantParams::paper_perturbed(), sil::DisturbanceConfig{}, 0.25e-3),
+        vehicle_(o.scenario.scenario, sil::QuadrotorPlant::paper_initial_state(), kDt_s, 0.25e-3),
         envelope_(sil::envelope_of(spec())),
         metrics_(envelope_, sil::kWindowStart_s, sil::kWindowEnd_s) {}
 
@@ -151,6 +159,8 @@ class PlantNode {
     s.decay_rates_1_s = {h[0], h[1], h[2]};
     s.duration_s = options_.duration_s;
     s.log_every_ticks = options_.log_every;
+    s.profile = options_.scenario.profile;
+    s.scenario = options_.scenario.scenario;
     return s;
   }
 
@@ -171,7 +181,6 @@ class PlantNode {
     ::mkdir(options_.out_dir.c_str(), 0755);
     sil::FlightLog log(options_.log_every > 0 ? options_.out_dir + "/" + csv_name() : std::string(), options_.log_every,
                        sil::FlightLog::Columns::kTruthOnly);
-    plant_.reset(sil::QuadrotorPlant::paper_initial_state(), 0.0);
     flight_ticks_ = static_cast<std::uint64_t>(std::llround(options_.duration_s / kDt_s));
     command_timeout_ticks_ = options_.command_timeout_ms;  // 1 tick = 1 ms
 
@@ -191,9 +200,9 @@ class PlantNode {
         }
       }
       // 1. Publish the true state of this tick.
-      const fc::VehicleState<double> truth = plant_.state();
+      const fc::VehicleState<double> truth = vehicle_.truth();
       tick_first_tid_ = state_tid_;
-      publish(sensed(truth));
+      publish(sensed(vehicle_.measure()));
 
       // 2. The command for it.
       bool got = false;
@@ -205,7 +214,7 @@ class PlantNode {
         for (int r = 0; !got && !link_lost && consecutive_misses_ == 0 && r < kStateRetransmissions; ++r) {
           ++state_retransmissions_;
           state_tid_ = fc::protocol::next_transfer_id(state_tid_);
-          publish(sensed(truth));
+          publish(sensed(vehicle_.measure()));
           got = receive_command(retry_wait_us, true);
           retry_wait_us = std::min(2U * retry_wait_us, kCommandWaitMaxUs);
         }
@@ -253,7 +262,7 @@ class PlantNode {
       for (std::size_t i = 0; i < 3; ++i) error[i] = truth.position_m[i] - ref.position_m[static_cast<int>(i)];
       const std::array<double, 4> speeds = esc_command_.rotor_speed_rad_s;
       metrics_.add_sample(t_s, error, truth.euler_rad, speeds);
-      log.add(flight_tick_, t_s, truth, ref, envelope_, no_status, speeds, plant_.disturbance_force_N());
+      log.add(flight_tick_, t_s, truth, ref, envelope_, no_status, speeds, vehicle_.total_disturbance_force_N());
       if (flight_tick_ == flight_ticks_) {
         ended_by_ = "duration";
         break;
@@ -262,8 +271,7 @@ class PlantNode {
         ended_by_ = "command-timeout";
         break;
       }
-      plant_.set_rotor_speeds(esc_command_);
-      plant_.advance(kDt_s);
+      vehicle_.step(esc_command_);
       ++flight_tick_;
     }
     end_us_ = clock_.now_us();
@@ -276,7 +284,8 @@ class PlantNode {
   }
 
  private:
-  // What the sensors report: the truth, or (fault injection) a sample with a NaN position.
+  // What the sensors report: the scenario's measurement, or (fault injection) a sample with
+  // a NaN position.
   fc::VehicleState<double> sensed(const fc::VehicleState<double>& truth) {
     if (options_.invalid_state_after_s < 0.0 || held_ ||
         static_cast<double>(flight_tick_) * kDt_s < options_.invalid_state_after_s) {
@@ -410,7 +419,8 @@ class PlantNode {
                  static_cast<unsigned long long>(esc_timeout_stops_), static_cast<unsigned long long>(esc_resumes_),
                  esc_stopped_ ? "true" : "false", esc_stop_flight_s_, esc_stop_after_last_command_ms_);
     std::fprintf(f, " \"plant\": {\"rejected_commands\": %zu, \"clamped_commands\": %zu, \"final_z_m\": %.4f},\n",
-                 plant_.rejected_command_count(), plant_.clamped_command_count(), plant_.state().position_m[2]);
+                 vehicle_.plant().rejected_command_count(), vehicle_.plant().clamped_command_count(),
+                 vehicle_.truth().position_m[2]);
     std::fprintf(f, " \"bus\": {\"syscalls\": %llu, \"error_frames\": %llu, \"tx_would_block\": %llu, \"rx_kernel_drops\": %llu,"
                  " \"rx_fd_dropped\": %llu, \"wait_timeouts\": %llu},\n",
                  static_cast<unsigned long long>(b.syscalls), static_cast<unsigned long long>(b.error_frames),
@@ -428,7 +438,7 @@ class PlantNode {
   Options options_;
   SocketCanBus bus_;
   LinuxMonotonicClock clock_;
-  sil::QuadrotorPlant plant_;
+  sil::VehicleSimulation vehicle_;
   sil::EnvelopeSpec envelope_;
   sil::RunMetrics metrics_;
   const fc::HelixTrajectory<double> helix_{};

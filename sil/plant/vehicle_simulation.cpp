@@ -56,6 +56,7 @@ bool VehicleSimulation::at(double event_s) const {
 }
 
 fc::VehicleState<double> VehicleSimulation::measure() {
+  if (measured_this_tick_) return measured_;
   fc::VehicleState<double> m = sensors_.measure(plant_.state());
   const FaultSchedule& f = scenario_.faults;
   const double t = static_cast<double>(tick_) * tick_s_;
@@ -70,6 +71,8 @@ fc::VehicleState<double> VehicleSimulation::measure() {
     m.euler_rad.fill(nan);
     m.body_rate_rad_s.fill(nan);
   }
+  measured_ = m;
+  measured_this_tick_ = true;
   return m;
 }
 
@@ -82,6 +85,7 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
   plant_.set_rotor_speeds(command);
   plant_.advance(tick_s_);
   ++tick_;
+  measured_this_tick_ = false;
 }
 
 std::array<double, 3> VehicleSimulation::total_disturbance_force_N() const {

@@ -21,8 +21,9 @@ class VehicleSimulation {
   VehicleSimulation(const VehicleScenario& scenario, const fc::VehicleState<double>& start, double tick_s = 0.001,
                     double plant_step_s = 0.25e-3);
 
-  /// What the controller receives at this tick (call once per tick, before step()): the
-  /// sensing chain's sample, or NaN everywhere during a dropout.
+  /// What the controller receives at this tick, before step(): the sensing chain's sample,
+  /// or NaN everywhere during a dropout. Calls within one tick return the same sample (a
+  /// resent frame carries the same measurement), so the draws depend only on the tick.
   fc::VehicleState<double> measure();
 
   /// Holds `command` over one tick: wind and kick applied, the plant integrated.
@@ -45,6 +46,8 @@ class VehicleSimulation {
   double tick_s_;
   std::uint64_t tick_ = 0;
   std::array<double, 3> wind_N_{};
+  fc::VehicleState<double> measured_{};
+  bool measured_this_tick_ = false;
 };
 
 }  // namespace sil

@@ -91,6 +91,7 @@ constexpr const char* kControllerLogName = "controller_log.csv";
 
 struct Options : fc::hal::linux_host::SilNodeOptions {
   bool use_double = false;
+  bool flight_config = false;  ///< --config flight: FlightControllerConfig::flight()
   StateFormat state_format = StateFormat::kFd;
   std::uint32_t transfer_id_timeout_us = 16'000;
 };
@@ -98,7 +99,7 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
 void usage() {
   std::puts("usage: fc_node [--interface vcan0] [--mode lockstep|realtime] [--duration S]\n"
             "               [--precision float|double] [--state-format fd|classic]\n"
-            "               [--transfer-id-timeout-ms MS] [--out DIR]");
+            "               [--transfer-id-timeout-ms MS] [--config paper|flight] [--out DIR]");
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -112,6 +113,9 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (name == "--state-format") {
       if (v != "fd" && v != "classic") return false;
       o.state_format = v == "fd" ? StateFormat::kFd : StateFormat::kClassic;
+    } else if (name == "--config") {
+      if (v != "paper" && v != "flight") return false;
+      o.flight_config = v == "flight";
     } else if (name == "--transfer-id-timeout-ms") {
       if (!to_long(v, 1, 3'600'000, ms)) return false;
       o.transfer_id_timeout_us = static_cast<std::uint32_t>(ms) * 1000U;
@@ -180,7 +184,9 @@ class FcNode {
                    options_.out_dir.c_str(), kControllerLogName, std::strerror(errno));
       log_open_failed_ = true;
     }
-    fc::FlightControllerConfig<T> config;
+    // The same configuration the in-process runner builds for this law and envelope.
+    fc::FlightControllerConfig<T> config =
+        options_.flight_config ? fc::FlightControllerConfig<T>::flight() : fc::FlightControllerConfig<T>::paper();
     config.position_law = fc::PositionLawKind::kPpcNdicHdo;
     config.set_decay_rates(fc::FlightControllerConfig<T>::kFeasibleDecayRates);
     if (controller_->configure(config) != fc::FlightController<T>::ConfigureResult::kOk) {
@@ -436,7 +442,8 @@ class FcNode {
     std::fprintf(f, "{\"node\": \"fc_node\", \"mode\": \"%s\", \"precision\": \"%s\", \"interface\": \"%s\",\n",
                  options_.lockstep ? "lockstep" : "realtime", options_.use_double ? "double" : "float",
                  options_.interface_name.c_str());
-    std::fprintf(f, " \"controller\": \"ppc-ndic-hdo\", \"envelope\": \"feasible\", \"duration_s\": %.3f, \"ended_by\": \"%s\",\n",
+    std::fprintf(f, " \"controller\": \"ppc-ndic-hdo\", \"config\": \"%s\", \"envelope\": \"feasible\", \"duration_s\": %.3f, \"ended_by\": \"%s\",\n",
+                 options_.flight_config ? "flight" : "paper",
                  options_.duration_s, ended_by_);
     std::fprintf(f, " \"ticks\": %llu, \"armed_ticks\": %llu, \"flight_ticks\": %llu, \"stop_commands\": %llu,"
                  " \"lockstep_invalid_sample_ticks\": %llu, \"flights_started\": %u,\n",
