@@ -1,7 +1,8 @@
 // Fixed-capacity lock-free ring from one producer to one consumer.
 //
-// The producer (a control loop) pushes; the consumer (a writer outside the real-time path)
-// pops. Each side owns one index and only reads the other's: the producer publishes a
+// The producer pushes, the consumer pops: fc_node's position loop and its log writer
+// outside the real-time path; on the STM32F405 the CAN receive interrupt and the 1 kHz
+// loop it preempts (hal/stm32f405/bxcan). Platform-free: std::atomic only. Each side owns one index and only reads the other's: the producer publishes a
 // filled slot with a release store of head_, the consumer frees a slot with a release
 // store of tail_. Neither side waits, allocates or takes a lock. A push into a full ring
 // is refused and counted (dropped()): the producer never overwrites what the consumer may

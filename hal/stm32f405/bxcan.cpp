@@ -151,7 +151,7 @@ bool Bxcan1::try_send(const fc::protocol::CanFrame& frame) {
 
 bool Bxcan1::try_receive(fc::protocol::CanFrame& frame, std::uint64_t& timestamp_us) {
   Received r;
-  if (!received_.try_pop(r)) return false;
+  if (!received_.pop(r)) return false;
   frame = r.frame;
   timestamp_us = r.timestamp_us;
   return true;
@@ -197,7 +197,7 @@ void Bxcan1::on_fifo0_interrupt() {
     reg32(bxcan::kRf0r) = bxcan::kRfrRelease;
     // The next frame is in the output mailbox only once RFOM0 has cleared again.
     (void)wait_until([] { return (reg32(bxcan::kRf0r) & bxcan::kRfrRelease) == 0U; }, kReleasePolls);
-    (void)received_.try_push(r);  // a full ring counts the frame in dropped()
+    (void)received_.push(r);  // a full ring counts the frame in dropped()
   }
 }
 

@@ -19,7 +19,7 @@
 
 #include "firmware/protocol/can_frame.hpp"
 #include "hal/interfaces/can_bus.hpp"
-#include "hal/stm32f405/spsc_ring.hpp"
+#include "firmware/app/spsc_ring.hpp"
 
 namespace fc::hal::stm32f405 {
 
@@ -100,7 +100,7 @@ class Bxcan1 {
     fc::protocol::CanFrame frame;
     std::uint64_t timestamp_us;
   };
-  SpscRing<Received, kReceiveCapacity> received_{};
+  fc::SpscRing<Received, kReceiveCapacity> received_{};  // producer: the receive interrupt
   std::atomic<bool> started_{false};
   std::atomic<std::uint32_t> fifo_overruns_{0};     // hardware FIFO0 overran (FOVR0)
   std::atomic<std::uint32_t> send_rejections_{0};

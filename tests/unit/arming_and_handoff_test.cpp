@@ -5,7 +5,7 @@
 #include "firmware/app/latest_value.hpp"
 #include "firmware/app/stm32f405/arming.hpp"
 #include "firmware/app/stm32f405/triple_buffer.hpp"
-#include "hal/stm32f405/spsc_ring.hpp"
+#include "firmware/app/spsc_ring.hpp"
 
 namespace fc::app {
 namespace {
@@ -78,21 +78,21 @@ TEST(Handoff, TripleBufferReportsOnlyFreshValues) {
 }
 
 TEST(Handoff, SpscRingIsFifoAndCountsOverflowAcrossIndexWrap) {
-  fc::hal::stm32f405::SpscRing<int, 4> ring;
+  fc::SpscRing<int, 4> ring;
   int out = 0;
   for (int round = 0; round < 1000; ++round) {  // wraps the indices' low bits many times
-    EXPECT_TRUE(ring.try_push(round));
-    EXPECT_TRUE(ring.try_pop(out));
+    EXPECT_TRUE(ring.push(round));
+    EXPECT_TRUE(ring.pop(out));
     EXPECT_EQ(out, round);
   }
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.try_push(i));
-  EXPECT_FALSE(ring.try_push(99));
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.push(i));
+  EXPECT_FALSE(ring.push(99));
   EXPECT_EQ(ring.dropped(), 1U);
   for (int i = 0; i < 4; ++i) {
-    ASSERT_TRUE(ring.try_pop(out));
+    ASSERT_TRUE(ring.pop(out));
     EXPECT_EQ(out, i);
   }
-  EXPECT_FALSE(ring.try_pop(out));
+  EXPECT_FALSE(ring.pop(out));
 }
 
 }  // namespace
