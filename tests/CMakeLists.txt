@@ -14,6 +14,8 @@ endif()
 # The worst-case stack tool against small cross-compiled programs with known answers
 # (needs the arm-none-eabi toolchain: tools/bootstrap target).
 add_test(NAME stack_usage_tool COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/test_stack_usage.sh)
+# canlog_decode's untrusted timestamps and the host programs' --duration bound.
+add_test(NAME untrusted_inputs COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/test_untrusted_inputs.sh ${CMAKE_BINARY_DIR})
 
 # The vcan launcher: vcan0 natively or inside user-mode Linux (needs tools/bootstrap sil).
 add_test(NAME vcan_launcher COMMAND ${PROJECT_SOURCE_DIR}/tests/vcan/test_with_vcan.sh)

@@ -76,7 +76,7 @@ struct FlightControllerStatus {
   std::uint32_t tilt_limited_count = 0;     ///< position ticks with the tilt limit active.
   std::uint32_t thrust_limited_count = 0;   ///< position ticks with a lift limit active.
   std::uint32_t envelope_clamp_count = 0;   ///< PPC axis-ticks outside the transform's domain.
-  std::uint32_t rejected_position_samples = 0;  ///< non-finite state or reference.
+  std::uint32_t rejected_position_samples = 0;  ///< non-finite or implausible state, or non-finite reference.
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
   std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
   // --- written by the attitude loop
@@ -85,7 +85,8 @@ struct FlightControllerStatus {
   Vec3<T> attitude_command_rad = Vec3<T>::Zero();    ///< after the command filter.
   std::uint32_t mixer_saturation_count = 0; ///< attitude ticks with a rotor clamped.
   std::uint32_t pitch_floor_count = 0;      ///< ticks with |theta| beyond 80 deg.
-  std::uint32_t rejected_attitude_samples = 0;  ///< non-finite attitude, rates or yaw reference.
+  std::uint32_t rejected_attitude_samples = 0;  ///< non-finite or implausible attitude, rates or yaw reference.
+  std::uint32_t observer_resets = 0;  ///< attitude ticks on which the HOSM's own state was not finite.
   std::uint32_t attitude_component_rejections = 0;  ///< non-finite values stopped inside HOSM/mixer/differentiator.
   std::uint32_t tilt_over_limit_count = 0;  ///< attitude ticks with the MEASURED tilt beyond the tilt limit.
 };

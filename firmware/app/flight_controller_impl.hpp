@@ -9,15 +9,41 @@ template <typename T>
 Vec3<T> to_vec3(const std::array<T, 3>& a) {
   return Vec3<T>(a[0], a[1], a[2]);
 }
+/// Magnitudes no flying vehicle reaches (docs/derivation.md section 16): a finite sample
+/// beyond them is garbage and is refused like NaN, before it can start a filter or an
+/// observer at 1e38 (whose next update would overflow to NaN and freeze the loop).
 template <typename T>
-bool all_finite(const VehicleState<T>& s) {
+inline constexpr T kMaxPlausiblePosition_m = T(1e4);
+template <typename T>
+inline constexpr T kMaxPlausibleVelocity_m_s = T(200);
+template <typename T>
+inline constexpr T kMaxPlausibleAngle_rad = T(1e3);  ///< Euler angles are not wrapped by every source
+template <typename T>
+inline constexpr T kMaxPlausibleBodyRate_rad_s = T(100);  ///< a 2000 deg/s gyro saturates at 35
+
+template <typename T>
+bool plausible(T x, T bound) {
+  return math::is_finite(x) && math::abs(x) <= bound;
+}
+template <typename T>
+bool plausible_attitude(const VehicleState<T>& s) {
   for (std::size_t i = 0; i < 3; ++i) {
-    if (!math::is_finite(s.position_m[i]) || !math::is_finite(s.velocity_m_s[i]) ||
-        !math::is_finite(s.euler_rad[i]) || !math::is_finite(s.body_rate_rad_s[i])) {
+    if (!plausible(s.euler_rad[i], kMaxPlausibleAngle_rad<T>) ||
+        !plausible(s.body_rate_rad_s[i], kMaxPlausibleBodyRate_rad_s<T>)) {
       return false;
     }
   }
   return true;
+}
+template <typename T>
+bool all_finite(const VehicleState<T>& s) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!plausible(s.position_m[i], kMaxPlausiblePosition_m<T>) ||
+        !plausible(s.velocity_m_s[i], kMaxPlausibleVelocity_m_s<T>)) {
+      return false;
+    }
+  }
+  return plausible_attitude(s);
 }
 }  // namespace detail
 
@@ -252,7 +278,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
                                                    T yaw_reference_rad) {
   const Vec3<T> euler = detail::to_vec3(state.euler_rad);
   const Vec3<T> body_rate = detail::to_vec3(state.body_rate_rad_s);
-  if (!euler.allFinite() || !body_rate.allFinite() || !math::is_finite(yaw_reference_rad)) {
+  if (!detail::plausible_attitude(state) || !math::is_finite(yaw_reference_rad)) {
     ++status_.rejected_attitude_samples;
     return last_command_;
   }
@@ -306,6 +332,11 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
       hosm_.initialize(error, kin.w * body_rate - cmd.rate_rad_s);
     } else {
       hosm_.update(error, hosm_known_accel_, dt);
+    }
+    if (!hosm_.error_rate_estimate_rad_s().allFinite() || !hosm_.lumped_disturbance_rad_s2().allFinite()) {
+      // An observer whose own state is no longer finite starts again from this tick.
+      ++status_.observer_resets;
+      hosm_.initialize(error, gyro_error_rate);
     }
     error_rate = config_.attitude_rate_source == AttitudeRateSource::kGyro ? gyro_error_rate
                                                                           : hosm_.error_rate_estimate_rad_s();

@@ -58,7 +58,8 @@ constexpr T sign(T x) {
 
 template <FloatingScalar T>
 constexpr T clamp(T x, T lo, T hi) {
-  return x < lo ? lo : (x > hi ? hi : x);
+  // NaN compares false both ways: it lands on lo, so a clamp's output is always in range.
+  return x < lo ? lo : (x > hi ? hi : (x == x ? x : lo));
 }
 
 template <FloatingScalar T>

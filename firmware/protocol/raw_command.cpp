@@ -8,7 +8,6 @@
 #include "firmware/protocol/tail_byte.hpp"
 
 namespace fc::protocol {
-using detail::positive_finite;
 using detail::saturating_increment;
 constexpr std::uint8_t kPayloadBytes = detail::kRawCommandPayloadBytes;
 
@@ -17,7 +16,7 @@ std::array<std::int16_t, kRotorCount> rotor_speeds_to_raw_command(const RotorCom
                                                                   RawCommandEncodeFlags* flags) {
   RawCommandEncodeFlags local;
   std::array<std::int16_t, kRotorCount> codes{};
-  if (!positive_finite(scaling.max_rotor_speed_rad_s)) {
+  if (!detail::valid_rotor_speed_scale(scaling.max_rotor_speed_rad_s)) {
     local.invalid_scaling = true;  // codes stay 0: stop is the only safe command
   } else {
     const float codes_per_rad_s = static_cast<float>(kRawCommandMax) / scaling.max_rotor_speed_rad_s;

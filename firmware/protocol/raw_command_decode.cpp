@@ -8,7 +8,6 @@
 #include "firmware/protocol/tail_byte.hpp"
 
 namespace fc::protocol {
-using detail::positive_finite;
 using detail::saturating_increment;
 constexpr std::uint8_t kPayloadBytes = detail::kRawCommandPayloadBytes;
 
@@ -37,7 +36,7 @@ RawCommandDecodeResult decode_raw_command(const CanFrame& frame, const RawComman
     r.status = RawCommandDecodeStatus::kNotSingleFrame;
     return r;
   }
-  if (!positive_finite(scaling.max_rotor_speed_rad_s)) {
+  if (!detail::valid_rotor_speed_scale(scaling.max_rotor_speed_rad_s)) {
     r.status = RawCommandDecodeStatus::kInvalidScaling;
     return r;
   }

@@ -54,7 +54,8 @@ inline OptionUse take_sil_node_option(std::string_view name, std::string_view va
     if (value != "lockstep" && value != "realtime") return OptionUse::kBadValue;
     o.lockstep = value == "lockstep";
   } else if (name == "--duration") {
-    if (!to_double(value, o.duration_s) || o.duration_s <= 0.0) return OptionUse::kBadValue;
+    // Bounded: a day of flight; 5e77 s would overflow the tick count (and size buffers).
+    if (!to_double(value, o.duration_s) || o.duration_s <= 0.0 || o.duration_s > 86400.0) return OptionUse::kBadValue;
   } else if (name == "--out") {
     o.out_dir = value;
   } else {

@@ -6,6 +6,7 @@
 // load the recording implies at 1 kHz (worst-case stuffing, bus_load.hpp).
 //
 //   canlog_decode FILE.log [--ticks N]   (N: ticks the plant ran, for frames per tick)
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +34,9 @@ bool parse_line(const char* line, double& t, fc::protocol::CanAnyFrame& fr, bool
   char iface[64];
   char body[256];
   if (std::sscanf(line, " (%lf) %63s %255s", &t, iface, body) != 3) return false;
+  // An untrusted timestamp: negative, non-finite or beyond 1e9 s (31 years) is not a
+  // recording's time, and converting it to microseconds would be undefined.
+  if (!std::isfinite(t) || t < 0.0 || t > 1e9) return false;
   char* hash = std::strchr(body, '#');
   if (hash == nullptr) return false;
   *hash = '\0';

@@ -198,5 +198,22 @@ TEST(RawCommandDecode, CodesOutsideInt14AreClampedBeforeSending) {
   EXPECT_EQ(r.raw[1], -8192);
 }
 
+// A denormal scale passed positive_finite, made 8191 / max infinite and 0 x inf a NaN
+// that was cast to an integer (undefined). It is an invalid scaling now: all four sent as 0.
+TEST(RawCommand, DenormalScaleIsInvalidNotUndefined) {
+  RawCommandScaling scaling{};
+  scaling.max_rotor_speed_rad_s = 1e-36F;
+  RotorCommand<float> cmd;
+  cmd.rotor_speed_rad_s = {0.0F, 1e-37F, 100.0F, 5e-37F};
+  RawCommandEncodeFlags flags;
+  const std::array<std::int16_t, kRotorCount> codes = rotor_speeds_to_raw_command(cmd, scaling, &flags);
+  EXPECT_TRUE(flags.invalid_scaling);
+  for (std::int16_t c : codes) EXPECT_EQ(c, 0);
+  scaling.max_rotor_speed_rad_s = 500.0F;
+  const std::array<std::int16_t, kRotorCount> ok = rotor_speeds_to_raw_command(cmd, scaling, &flags);
+  EXPECT_FALSE(flags.invalid_scaling);
+  EXPECT_EQ(ok[2], 1638);  // 100 / 500 x 8191 = 1638.2
+}
+
 }  // namespace
 }  // namespace fc::protocol

@@ -8,6 +8,7 @@ add_executable(core_tests
   extended_state_observer_test.cpp
   filtered_differentiator_test.cpp
   flight_controller_test.cpp
+  garbage_input_test.cpp
   harmonic_disturbance_observer_test.cpp
   hdo_constant_mode_test.cpp
   higher_order_sliding_mode_observer_test.cpp

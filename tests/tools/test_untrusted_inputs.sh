@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Untrusted input to the host programs gets a defined reaction, never undefined behaviour:
+#  - canlog_decode: lines with a negative, non-finite or absurd timestamp are counted as
+#    unparsed (they used to reach a float-to-integer cast out of range, and "(inf)" wrote
+#    "recording_wall_s": -nan, which is not JSON); the output stays valid JSON;
+#  - fc_node, plant_node, helix_experiment: --duration beyond a day is refused (exit 2)
+#    instead of overflowing the tick count.
+# Usage: test_untrusted_inputs.sh BUILD_DIR
+set -u -o pipefail
+build=$1
+work=$(mktemp -d /tmp/untrusted.XXXXXX)
+fail=0
+printf '%s\n' '(-1) vcan0 123#' '(inf) vcan0 123#' '(nan) vcan0 123#' '(1e300) vcan0 123#' \
+  '(1.000000) vcan0 123#00' >"$work/bad.log"
+"$build/sil/nodes/canlog_decode" "$work/bad.log" >"$work/out.json" 2>"$work/err.txt"
+rc=$?
+if ! /usr/bin/python3 -c "
+import json, sys
+d = json.load(open('$work/out.json'))
+assert d['lines'] == 5 and d['unparsed'] == 4 and d['frames'] == 1, d
+" ; then
+  echo "FAIL canlog_decode on untrusted timestamps (exit $rc): $(cat "$work/out.json" "$work/err.txt")"
+  fail=1
+else
+  echo "PASS canlog_decode: 4 bad timestamps counted as unparsed, valid JSON"
+fi
+for prog in firmware/app/linux/fc_node sil/nodes/plant_node sil/experiment/helix_experiment; do
+  "$build/$prog" --duration 5e77 --out "$work/o" >/dev/null 2>&1
+  rc=$?
+  if [ "$rc" -eq 2 ]; then
+    echo "PASS $prog refuses --duration 5e77"
+  else
+    echo "FAIL $prog --duration 5e77: exit $rc (want 2)"
+    fail=1
+  fi
+done
+rm -rf "$work"
+exit $fail
