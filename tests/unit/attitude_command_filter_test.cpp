@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace fc {
 namespace {
@@ -52,14 +53,14 @@ TEST(AttitudeCommandFilter, YawPathIsTheShortArc) {
   AttitudeCommandFilter<double> filter;
   filter.configure({40.0, 1.0});
   filter.initialize(Vec3<double>(0.0, 0.0, 3.1));
-  const double arc = 2.0 * (M_PI - 3.1);
+  const double arc = 2.0 * (std::numbers::pi - 3.1);
   for (int k = 0; k < 500; ++k) {
     const auto& c = filter.update(Vec3<double>(0.0, 0.0, -3.1), 1e-3);
-    const double travelled = std::remainder(c.angle_rad[2] - 3.1, 2.0 * M_PI);  // along the short arc
+    const double travelled = std::remainder(c.angle_rad[2] - 3.1, 2.0 * std::numbers::pi);  // along the short arc
     EXPECT_GE(travelled, -1e-9) << "tick " << k;
     EXPECT_LE(travelled, arc + 1e-9) << "tick " << k;
     EXPECT_GE(c.rate_rad_s[2], 0.0) << "tick " << k;  // critically damped: never turns back
-    EXPECT_LE(std::abs(c.angle_rad[2]), M_PI + 1e-12) << "tick " << k;  // the state stays wrapped
+    EXPECT_LE(std::abs(c.angle_rad[2]), std::numbers::pi + 1e-12) << "tick " << k;  // the state stays wrapped
   }
 }
 

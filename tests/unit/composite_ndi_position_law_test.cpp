@@ -1,8 +1,6 @@
 // CompositeNdiPositionLaw (docs/derivation.md section 8) against the error dynamics
 // e_ddot = a_u - (eta/m) v + d - p_ref_ddot.
-// Mutations (term deleted or flipped in the header -> failing test):
-//   eta v / m, - d_hat, + p_ref_ddot, - k_d e_dot, - k_p e -> ClosedLoopResidualIsTheObserverError
-//     and EachTermMovesTheOutputByItsCoefficient; k_d or k_p sign -> PolesAreTheDesignedDoubleRoot.
+// Every term deleted or flipped fails all three tests (table in ppc_position_law_test.cpp).
 #include "firmware/control/position/composite_ndi_position_law.hpp"
 
 #include <gtest/gtest.h>

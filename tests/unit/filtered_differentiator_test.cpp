@@ -1,10 +1,6 @@
 // FilteredDifferentiator (docs/derivation.md section 12): backward difference through a
 // first-order low-pass, H(z) = (1/(tau + dt)) (1 - z^-1) / (1 - p z^-1), p = tau/(tau + dt).
-// Mutations (header change -> failing test):
-//   a = 1 (no filter) or a from tau alone            -> RampSlope..., SinusoidFollows...
-//   first sample differenced against zero             -> FirstSampleOnlyStoresTheValue
-//   previous_ not stored                              -> RampSlope..., SinusoidFollows...
-//   non-finite guard removed                          -> NonFiniteSampleIsRejectedAndTheDerivativeHeld
+// Mutations of every step fail at least one test (table in ppc_position_law_test.cpp).
 #include "firmware/estimation/filtered_differentiator.hpp"
 
 #include <gtest/gtest.h>

@@ -1,11 +1,7 @@
 // NdiAttitudeLaw (paper Eq. 28, docs/derivation.md section 12) against the rigid-body
 // attitude dynamics written out here, independently of attitude_kinematics.hpp:
 //   omega_dot = I^-1 (tau - omega x I omega),   Theta_dot = W(Theta) omega (ZYX Euler).
-// Mutations (header term deleted or flipped -> failing test):
-//   -f_A, -D_hat, -k_A1 e_dot, -k_A2 e, +Theta_ddot_cmd -> EachVirtualTorqueTermHasItsSignAndGain,
-//     CommandedTorqueGivesTheDesignedErrorDynamics (all but D_hat, which is zero there)
-//   inertia or W^-1 dropped in body_torque_N_m          -> RoundTrip, CommandedTorque...
-//   W or the inertia division dropped in virtual_from_body_torque -> RoundTrip
+// Mutations of every term and map fail at least one test (table in ppc_position_law_test.cpp).
 #include "firmware/control/attitude/ndi_attitude_law.hpp"
 
 #include <gtest/gtest.h>

@@ -2,20 +2,28 @@
 // e_ddot = a_u - (eta/m) v + d - p_ref_ddot, with the envelope and its derivatives
 // re-derived here, independently of firmware/control/prescribed_performance.hpp.
 //
-// Mutation table: each term deleted or flipped in the header, rebuilt, and the test that
-// then fails (run once by hand, mutations not committed):
-//   + e v_dot deleted                     -> TransformedErrorObeysTheDesignedDynamics
-//   + e_dot v sign flipped                -> TransformedErrorObeysTheDesignedDynamics
-//   eta v / m deleted                     -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   - d_hat flipped to + d_hat            -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   + p_ref_ddot deleted                  -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   k_d eps_dot deleted                   -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   k_p eps deleted                       -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   r_dot (e_dot - e v) deleted           -> TransformedErrorObeysTheDesignedDynamics
-//   "/ r" deleted                         -> TransformedErrorObeysTheDesignedDynamics, ReducesToNdi
-//   clamped axis not falling back         -> ClampedAxisFallsBackToNdiAndCounts
-//   ++clamp_count_ deleted                -> ClampedAxisFallsBackToNdiAndCounts
-// (composite NDI, attitude law, differentiator and yaw wraps: see their test files.)
+// Mutation table (each term deleted, zeroed or flipped in the firmware header by hand,
+// rebuilt, tests run, header restored; mutations never committed). Term -> failing tests:
+// PpcPositionLaw (Transformed = TransformedErrorObeysTheDesignedDynamics, Reduces = ReducesToNdi...):
+//   + e v_dot deleted, + e_dot v flipped, r_dot (e_dot - e v) deleted  -> Transformed
+//   eta v/m deleted, -d_hat flipped, +p_ref_ddot deleted, k_d eps_dot deleted,
+//   k_p eps deleted, "/ r" deleted                                     -> Transformed, Reduces
+//   clamped axis keeps the PPC formula instead of the NDI fallback     -> ClampedAxisFallsBackToNdiAndCounts
+//   ++clamp_count_ deleted                    -> ClampedAxisFallsBackToNdiAndCounts, NaNErrorIsTreatedAsClamped
+// CompositeNdiPositionLaw: drag deleted, -d_hat flipped, +p_ref_ddot deleted, k_d flipped,
+//   k_p deleted -> ClosedLoopResidualIsTheObserverError, PolesAreTheDesignedDoubleRoot,
+//   EachTermMovesTheOutputByItsCoefficient (and Reduces here)
+// NdiAttitudeLaw: -f_A flipped, -k_A1 e_dot flipped, -k_A2 e zeroed, +Theta_ddot_cmd zeroed
+//   -> EachVirtualTorqueTermHasItsSignAndGain, CommandedTorqueGivesTheDesignedErrorDynamics;
+//   -D_hat zeroed -> EachVirtualTorqueTermHasItsSignAndGain; body_torque_N_m without I or with
+//   W for W^-1 -> BodyAndVirtualTorqueRoundTrip, CommandedTorque...; virtual_from_body_torque
+//   without W or with W^-1 for W -> BodyAndVirtualTorqueRoundTrip
+// FilteredDifferentiator: a = 1 or previous_ not stored -> all four of its tests;
+//   a = dt/tau -> FirstSample..., RampSlope..., Sinusoid...; first sample differenced against 0
+//   -> FirstSampleOnlyStoresTheValue; non-finite guard removed -> NonFiniteSampleIsRejected...
+// Yaw: attitude_tick's error[2] wrap deleted -> YawWrap.ReferenceAcrossPiTakesTheShortWayRound;
+//   AttitudeCommandFilter difference wrap deleted -> AttitudeCommandFilter.YawPathIsTheShortArc,
+//   YawWrap...; its state wrap deleted -> YawPathIsTheShortArc, YawTakesTheShortWayRoundPi
 #include "firmware/control/position/ppc_position_law.hpp"
 
 #include <gtest/gtest.h>
@@ -189,7 +197,9 @@ TYPED_TEST(PpcPositionLawTest, ClampedAxisFallsBackToNdiAndCounts) {
 }
 
 // A NaN error is outside every envelope (the transform's test is !(|lambda| < max)), so
-// the axis is clamped and counted, and the transform's state stays finite.
+// the axis is clamped and counted, and the transform's state stays finite. That axis's
+// output is the NDI fallback's, NaN for a NaN error; the defined reaction to it is
+// ThrustVectorInversion's (hover, counted; derivation section 16).
 TYPED_TEST(PpcPositionLawTest, NaNErrorIsTreatedAsClamped) {
   using T = TypeParam;
   PpcPositionLaw<T> law;

@@ -2,8 +2,8 @@
 // on either side of +-pi ask for the short way round. The attitude loop does not depend on
 // yaw itself (W has no psi; at hover the thrust vector is vertical), so the case near +-pi
 // must command exactly what the same geometry shifted by pi commands near zero.
-// Mutations: `error[2] = math::wrap_pi(error[2])` deleted in attitude_tick -> this test;
-// the command filter's difference wrap -> this test and AttitudeCommandFilter.YawPathIsTheShortArc.
+// Deleting the wrap of attitude_tick or the command filter's difference wrap fails this test
+// (table in ppc_position_law_test.cpp).
 #include "firmware/app/flight_controller.hpp"
 
 #include <gtest/gtest.h>
