@@ -15,6 +15,7 @@ namespace {
 constexpr double kW = 0.3 * 3.14159265358979323846;
 constexpr double kDt = 0.005;
 constexpr double kMassKg = 0.8;
+constexpr double kPeriodS = 2.0 * 3.14159265358979323846 / kW;  // 6.67 s
 
 using Hdo = HarmonicDisturbanceObserver<double>;
 using Eso = ExtendedStateObserver<double>;
@@ -46,18 +47,20 @@ struct Truth {
 struct GapRun {
   double worst_after_gap_m_s2;      // max |estimate| from the gap to the end
   double error_right_after_m_s2;    // estimate after the bridging update vs d(t + dt)
+  double worst_error_before_gap_m_s2;  // max |estimate - truth| over one period before the gap
+  double worst_error_after_gap_m_s2;  // max |estimate - truth| from the gap to the end
   double worst_error_late_m_s2;     // max |estimate - truth| over the last 2 s
 };
 
-/// Runs 10 s at 200 Hz, drops every sample in [gap_start, gap_start + gap_s), and passes the
+/// Runs 20 s at 200 Hz, drops every sample in [gap_start, gap_start + gap_s), and passes the
 /// first sample after it with dt = the time since the last passed one (as FlightController does).
 template <typename Observer>
 GapRun run_with_gap(Observer& observer, const Truth& truth, double gap_start_s, double gap_s) {
   observer.initialize(Vec3<double>::Zero());
-  GapRun run{0.0, 0.0, 0.0};
+  GapRun run{0.0, 0.0, 0.0, 0.0, 0.0};
   double last_passed_s = -kDt;
   bool bridged = false;
-  const int steps = 2000;
+  const int steps = 4000;
   for (int k = 0; k < steps; ++k) {
     const double t = k * kDt;
     if (t >= gap_start_s && t < gap_start_s + gap_s - 1e-9) continue;
@@ -66,11 +69,17 @@ GapRun run_with_gap(Observer& observer, const Truth& truth, double gap_start_s, 
     const double estimate = observer.disturbance_acceleration_m_s2()[0];
     if (t >= gap_start_s) {
       run.worst_after_gap_m_s2 = std::max(run.worst_after_gap_m_s2, std::abs(estimate));
-      if (!bridged) run.error_right_after_m_s2 = std::abs(estimate - truth.disturbance(t + kDt));
+      const double error = std::abs(estimate - truth.disturbance(t + kDt));
+      if (!bridged) run.error_right_after_m_s2 = error;
+      run.worst_error_after_gap_m_s2 = std::max(run.worst_error_after_gap_m_s2, error);
       bridged = true;
     }
     // After an update the estimate stands for the next sample's time.
-    if (t >= 8.0) run.worst_error_late_m_s2 = std::max(run.worst_error_late_m_s2, std::abs(estimate - truth.disturbance(t + kDt)));
+    if (t >= gap_start_s - kPeriodS && t < gap_start_s) {
+      run.worst_error_before_gap_m_s2 =
+          std::max(run.worst_error_before_gap_m_s2, std::abs(estimate - truth.disturbance(t + kDt)));
+    }
+    if (t >= 18.0) run.worst_error_late_m_s2 = std::max(run.worst_error_late_m_s2, std::abs(estimate - truth.disturbance(t + kDt)));
   }
   return run;
 }
@@ -81,18 +90,22 @@ TEST(ObserverGap, HdoBridgesAHalfSecondGapWithTheHarmonicInPhase) {
     const Truth truth = constant_mode ? Truth{0.49, 2.0} : harmonic;
     Hdo hdo;
     ASSERT_EQ(hdo.configure(hdo_params(constant_mode, 0.02)), Hdo::ConfigureResult::kOk);
-    // Gap from 5.0 s: d = 2 sin(1.5 rad) is near its peak; the phase moves 0.47 rad across it.
-    const GapRun run = run_with_gap(hdo, truth, 5.0, 0.5);
+    // Gap from 12.5 s (w t = 3.75 pi, the harmonic rising through -1.41 m/s^2): across the
+    // 0.47 rad of phase it moves to -0.62 m/s^2; rotated the wrong way it would read -1.90.
+    const GapRun run = run_with_gap(hdo, truth, 12.5, 0.5);
     std::printf("HDO (constant mode %d), 0.5 s gap: max |F_hat| %.3f N (truth amplitude %.3f N), "
-                "error after the gap %.3g m/s^2\n",
+                "error after the gap %.3g m/s^2, worst error before it %.3g, after it %.3g m/s^2\n",
                 constant_mode, kMassKg * run.worst_after_gap_m_s2, kMassKg * truth.amplitude(),
-                run.error_right_after_m_s2);
+                run.error_right_after_m_s2, run.worst_error_before_gap_m_s2, run.worst_error_after_gap_m_s2);
     EXPECT_EQ(hdo.gap_count(), 1U);
     EXPECT_EQ(hdo.rejected_input_count(), 0U);
     EXPECT_LT(run.worst_after_gap_m_s2, 1.02 * truth.amplitude()) << constant_mode;
-    // The rotated harmonic matches the truth at the new time: far below the 0.9 m/s^2 a
-    // held (not rotated) estimate would be off by.
+    // The rotated harmonic matches the truth at the new time: far below the 0.79 m/s^2 a
+    // held (not rotated) estimate would be off by, and the 1.28 m/s^2 of a wrong rotation.
     EXPECT_LT(run.error_right_after_m_s2, 0.02 * truth.amplitude()) << constant_mode;
+    // No transient after the re-anchoring: the error stays at the size of the Euler residual
+    // before the gap (re-anchoring without the zero-innovation step doubles it).
+    EXPECT_LT(run.worst_error_after_gap_m_s2, 1.6 * run.worst_error_before_gap_m_s2) << constant_mode;
     EXPECT_LT(run.worst_error_late_m_s2, 0.01 * truth.amplitude()) << constant_mode;
   }
 }
@@ -102,7 +115,7 @@ TEST(ObserverGap, WithoutGapHandlingOneEulerStepOverTheGapBlowsUp) {
   Hdo hdo;
   ASSERT_EQ(hdo.configure(hdo_params(false, 0.0)), Hdo::ConfigureResult::kOk);
   const Truth truth{0.0, 2.0};
-  const GapRun run = run_with_gap(hdo, truth, 5.0, 0.5);
+  const GapRun run = run_with_gap(hdo, truth, 12.5, 0.5);
   std::printf("HDO without gap handling, 0.5 s gap: max |F_hat| %.1f N\n", kMassKg * run.worst_after_gap_m_s2);
   EXPECT_EQ(hdo.gap_count(), 0U);
   EXPECT_GT(run.worst_after_gap_m_s2, 5.0 * truth.amplitude());
@@ -112,14 +125,14 @@ TEST(ObserverGap, EsoHoldsItsConstantOverAGap) {
   const Truth truth{0.49, 0.0};
   Eso bridged;
   ASSERT_EQ(bridged.configure(eso_params(0.02)), Eso::ConfigureResult::kOk);
-  const GapRun run = run_with_gap(bridged, truth, 5.0, 0.5);
+  const GapRun run = run_with_gap(bridged, truth, 12.5, 0.5);
   EXPECT_EQ(bridged.gap_count(), 1U);
   EXPECT_LT(run.error_right_after_m_s2, 1e-6);
   EXPECT_LT(run.worst_after_gap_m_s2, 0.49 * (1.0 + 1e-6));
 
   Eso euler;
   ASSERT_EQ(euler.configure(eso_params(0.0)), Eso::ConfigureResult::kOk);
-  const GapRun blown = run_with_gap(euler, truth, 5.0, 0.5);
+  const GapRun blown = run_with_gap(euler, truth, 12.5, 0.5);
   EXPECT_GT(blown.worst_after_gap_m_s2, 5.0 * 0.49);
 }
 
