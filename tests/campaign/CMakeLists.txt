@@ -10,4 +10,5 @@ gtest_discover_tests(campaign_tests)
 
 add_test(NAME campaign_small
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:campaign> ${CMAKE_BINARY_DIR}/campaign_test)
-set_tests_properties(campaign_small PROPERTIES TIMEOUT 180)
+# About 6 s in the release build; the sanitizer build is some 20 times slower.
+set_tests_properties(campaign_small PROPERTIES TIMEOUT 900)

@@ -46,13 +46,13 @@ TEST(CampaignSweep, AWalkEndsAtItsFirstTumbleAndBreaksNoLater) {
   campaign.profile = DrawProfile::kIdeal;
   campaign.controllers = {fc::PositionLawKind::kPpcNdicHdo};
   campaign.configs = {ControllerProfile::kPaper};
-  campaign.duration_s = 4.0;  // the kick at 2 s
+  campaign.duration_s = 2.0;  // the kick at 1 s (short: the walk is some 18 flights)
   const SweepFactor* kick = find_sweep_factor("kick-m-s");
   ASSERT_NE(kick, nullptr);
   const SweepResult r = run_sweep(campaign, *kick, 2);
   ASSERT_EQ(r.walks.size(), 1U);
   const SweepWalk& w = r.walks[0];
-  // A kick of up to 20 m/s two seconds before the end throws the vehicle past 5 m.
+  // A kick of up to 20 m/s a second before the end throws the vehicle past 5 m.
   ASSERT_TRUE(w.tumbles_at);
   ASSERT_TRUE(w.breaks_at);
   EXPECT_LE(*w.breaks_at, *w.tumbles_at);

@@ -9,7 +9,7 @@ work=$2
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 rm -rf "$work"
 mkdir -p "$work"
-small=(--runs 8 --seed 20261216 --controllers ndic-hdo,ppc-ndic-hdo --configs flight --duration 12)
+small=(--runs 8 --seed 20261216 --controllers ndic-hdo,ppc-ndic-hdo --configs flight --duration 10)
 
 "$campaign" "${small[@]}" --jobs 1 --out "$work/a" >/dev/null 2>"$work/a.log"
 "$campaign" "${small[@]}" --jobs 2 --out "$work/b" >/dev/null 2>"$work/b.log"
