@@ -34,9 +34,10 @@ bool parse_line(const char* line, double& t, fc::protocol::CanAnyFrame& fr, bool
   char iface[64];
   char body[256];
   if (std::sscanf(line, " (%lf) %63s %255s", &t, iface, body) != 3) return false;
-  // An untrusted timestamp: negative, non-finite or beyond 1e9 s (31 years) is not a
-  // recording's time, and converting it to microseconds would be undefined.
-  if (!std::isfinite(t) || t < 0.0 || t > 1e9) return false;
+  // An untrusted timestamp: negative, non-finite or beyond 1e12 s (candump's are Unix
+  // times, ~1.8e9 s) is not a recording's time, and converting it to microseconds would
+  // overflow the integer (undefined) above 1.8e13 s.
+  if (!std::isfinite(t) || t < 0.0 || t > 1e12) return false;
   char* hash = std::strchr(body, '#');
   if (hash == nullptr) return false;
   *hash = '\0';

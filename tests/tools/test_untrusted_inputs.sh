@@ -10,14 +10,15 @@ set -u -o pipefail
 build=$1
 work=$(mktemp -d /tmp/untrusted.XXXXXX)
 fail=0
+# The last two lines are good: a small time and a Unix time as candump -L writes it.
 printf '%s\n' '(-1) vcan0 123#' '(inf) vcan0 123#' '(nan) vcan0 123#' '(1e300) vcan0 123#' \
-  '(1.000000) vcan0 123#00' >"$work/bad.log"
+  '(1.000000) vcan0 123#00' '(1781600000.123456) vcan0 123#01' >"$work/bad.log"
 "$build/sil/nodes/canlog_decode" "$work/bad.log" >"$work/out.json" 2>"$work/err.txt"
 rc=$?
 if ! /usr/bin/python3 -c "
 import json, sys
 d = json.load(open('$work/out.json'))
-assert d['lines'] == 5 and d['unparsed'] == 4 and d['frames'] == 1, d
+assert d['lines'] == 6 and d['unparsed'] == 4 and d['frames'] == 2, d
 " ; then
   echo "FAIL canlog_decode on untrusted timestamps (exit $rc): $(cat "$work/out.json" "$work/err.txt")"
   fail=1
