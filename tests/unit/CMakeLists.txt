@@ -3,6 +3,7 @@ add_executable(core_tests
   arming_and_handoff_test.cpp
   attitude_command_filter_test.cpp
   attitude_kinematics_test.cpp
+  barrier_gain_law_test.cpp
   composite_ndi_position_law_test.cpp
   controller_log_test.cpp
   extended_state_observer_test.cpp
