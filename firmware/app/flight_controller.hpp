@@ -141,6 +141,7 @@ class FlightController {
   Vec3<T> gate_velocity_{Vec3<T>::Zero()};
   std::uint64_t gate_tick_ = 0;
   bool gate_armed_ = false;
+  T cos_tilt_max_ = T(1);  ///< cos(tilt_max_rad), for the measured-tilt counter
   Vec3<T> fused_attitude_error_{Vec3<T>::Zero()};
   bool has_fused_attitude_error_ = false;
   int gate_consecutive_rejections_ = 0;

@@ -105,6 +105,7 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
   differentiator_.configure({c.bndic_differentiator_time_constant_s});
   attitude_law_.configure({c.attitude_k_rate_1_s, c.attitude_k_angle_1_s2, detail::to_vec3(v.inertia_kg_m2)});
   config_ = c;
+  cos_tilt_max_ = math::cos(c.tilt_max_rad);  // once here, not on every 1 kHz tick
   reset();
   return ConfigureResult::kOk;
 }
@@ -387,7 +388,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
     }
   }
   const T cos_tilt = math::cos(euler[0]) * math::cos(euler[1]);
-  status_.tilt_over_limit_count += cos_tilt < math::cos(config_.tilt_max_rad) ? 1U : 0U;
+  status_.tilt_over_limit_count += cos_tilt < cos_tilt_max_ ? 1U : 0U;
 
   const Vec3<T> vehicle_accel = attitude_law_.virtual_from_body_torque(kin, produced_torque_N_m) + drift;
   if (!has_previous_vehicle_accel_) previous_vehicle_accel_ = vehicle_accel;
