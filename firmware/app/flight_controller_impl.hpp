@@ -36,7 +36,7 @@ bool plausible_attitude(const VehicleState<T>& s) {
   return true;
 }
 template <typename T>
-bool all_finite(const VehicleState<T>& s) {
+bool plausible_state(const VehicleState<T>& s) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (!plausible(s.position_m[i], kMaxPlausiblePosition_m<T>) ||
         !plausible(s.velocity_m_s[i], kMaxPlausibleVelocity_m_s<T>)) {
@@ -166,7 +166,7 @@ Vec3<T> FlightController<T>::position_disturbance_accel() const {
 template <typename T>
 void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T>& state,
                                         const PositionReference<T>& ref) {
-  if (!detail::all_finite(state) || !ref.position_m.allFinite() || !ref.velocity_m_s.allFinite() ||
+  if (!detail::plausible_state(state) || !ref.position_m.allFinite() || !ref.velocity_m_s.allFinite() ||
       !ref.accel_m_s2.allFinite() || !math::is_finite(ref.yaw_rad)) {
     ++status_.rejected_position_samples;
     return;
@@ -356,7 +356,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
   // while the filter's command advances by exactly dt^2 accel_k (derivation, "HOSM
   // input timing"); feeding the latest interval alone leaves -delta/2 in D_hat.
   // With lagged rotors the vehicle feels the speeds the rotors have reached, not the ones
-  // commanded: the nominal first-order lag predicts them (docs/derivation.md 21.4).
+  // commanded: the nominal first-order lag predicts them (docs/derivation.md 21.3).
   T produced_lift_N = mixed.achieved_lift_N;
   Vec3<T> produced_torque_N_m = mixed.achieved_torque_N_m;
   if (config_.rotor_time_constant_s > T(0)) {
