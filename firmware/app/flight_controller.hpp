@@ -79,6 +79,7 @@ struct FlightControllerStatus {
   std::uint32_t rejected_position_samples = 0;  ///< non-finite or implausible state, or non-finite reference.
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
   std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
+  std::uint32_t velocity_samples_left_out_of_mean = 0;  ///< intermediate samples beyond the velocity gate.
   // --- written by the attitude loop
   Vec3<T> attitude_disturbance_estimate_rad_s2 = Vec3<T>::Zero();
   Vec3<T> attitude_reference_rad = Vec3<T>::Zero();  ///< (phi_E, theta_E, psi_E) before the filter.
@@ -104,6 +105,11 @@ class FlightController {
 
   /// The 200 Hz position loop, run for 1 kHz tick index `tick`; publishes the setpoint.
   void position_tick(std::uint64_t tick, const VehicleState<T>& state, const PositionReference<T>& reference);
+  /// Adds a plausible sample's velocity to the period's mean; false if it was left out.
+  /// tick() calls it (config average_velocity_over_position_period). The two-interrupt
+  /// flight image does not yet: there the mean would have to be handed from the 1 kHz
+  /// interrupt to the position loop like the setpoint, not shared.
+  bool accumulate_velocity(const VehicleState<T>& state);
   /// The 1 kHz attitude loop, run for tick index `tick` with the newest setpoint.
   RotorCommand<T> attitude_tick(std::uint64_t tick, const VehicleState<T>& state, T yaw_reference_rad);
 
@@ -143,6 +149,8 @@ class FlightController {
   bool gate_armed_ = false;
   T cos_tilt_max_ = T(1);  ///< cos(tilt_max_rad), for the measured-tilt counter
   Vec3<T> fused_attitude_error_{Vec3<T>::Zero()};
+  Vec3<T> velocity_sum_m_s_{Vec3<T>::Zero()};  ///< plausible velocity samples since the last position tick
+  int velocity_samples_ = 0;
   bool has_fused_attitude_error_ = false;
   int gate_consecutive_rejections_ = 0;
   Vec3<T> hosm_known_accel_{Vec3<T>::Zero()};       ///< e_ddot's known part for the next HOSM step.

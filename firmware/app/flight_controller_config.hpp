@@ -105,6 +105,11 @@ struct FlightControllerConfig {
   T max_velocity_jump_m_s = T(0);
   T max_position_jump_m = T(0);
   int gate_accept_after = 3;
+  /// true: the position loop takes the mean of the velocity samples of its period (every
+  /// plausible 1 kHz sample since the previous position tick) instead of the last one alone:
+  /// the decimation filter of the 1 kHz -> 200 Hz step, so white velocity noise is not
+  /// aliased into the 200 Hz loop at full power (docs/derivation.md 21.6).
+  bool average_velocity_over_position_period = false;
 
   /// The paper's configuration (Tables, pole placement, the project's feasible decay rates
   /// are NOT applied: set_decay_rates() chooses the envelope).
@@ -151,6 +156,9 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   c.max_velocity_jump_m_s = T(0.3);
   c.max_position_jump_m = T(0.1);
   c.gate_accept_after = 3;
+  // 200 realistic draws (seed 7): envelope held 24 -> 57, window p50 12.6 -> 10.0 mm,
+  // p95 18.4 -> 16.6 mm, tumbles 10 -> 11 (docs/derivation.md 21.6).
+  c.average_velocity_over_position_period = true;
   return c;
 }
 

@@ -141,6 +141,8 @@ void FlightController<T>::reset() {
   gate_consecutive_rejections_ = 0;
   fused_attitude_error_.setZero();
   has_fused_attitude_error_ = false;
+  velocity_sum_m_s_.setZero();
+  velocity_samples_ = 0;
   ppc_law_.reset_counters();
 }
 
@@ -148,8 +150,46 @@ template <typename T>
 RotorCommand<T> FlightController<T>::tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
   const std::uint64_t k = tick_count_++;
   status_.tick_count = tick_count_;
-  if (k % static_cast<std::uint64_t>(config_.position_divider) == 0) position_tick(k, state, reference);
+  if (!config_.average_velocity_over_position_period) {
+    if (k % static_cast<std::uint64_t>(config_.position_divider) == 0) position_tick(k, state, reference);
+    return attitude_tick(k, state, reference.yaw_rad);
+  }
+  const bool averaged = accumulate_velocity(state);
+  if (k % static_cast<std::uint64_t>(config_.position_divider) == 0) {
+    // A sample that did not enter the mean goes to the position loop as it came, so the
+    // loop's own checks reject and count it; the mean never launders a bad sample.
+    if (averaged) {
+      VehicleState<T> mean_state = state;
+      const Vec3<T> mean_velocity = velocity_sum_m_s_ / static_cast<T>(velocity_samples_);
+      for (std::size_t i = 0; i < 3; ++i) mean_state.velocity_m_s[i] = mean_velocity[static_cast<int>(i)];
+      position_tick(k, mean_state, reference);
+    } else {
+      position_tick(k, state, reference);
+    }
+    velocity_sum_m_s_.setZero();
+    velocity_samples_ = 0;
+  }
   return attitude_tick(k, state, reference.yaw_rad);
+}
+
+template <typename T>
+bool FlightController<T>::accumulate_velocity(const VehicleState<T>& state) {
+  if (!detail::plausible_state(state)) return false;
+  const Vec3<T> velocity = detail::to_vec3(state.velocity_m_s);
+  if (gate_armed_ && config_.max_velocity_jump_m_s > T(0)) {
+    // The velocity gate's bound, widened like the gate's by the periods since it last
+    // accepted: an intermediate glitch is left out of the mean, not divided into it.
+    const T bound = static_cast<T>(gate_consecutive_rejections_ + 1) * config_.max_velocity_jump_m_s;
+    for (int i = 0; i < 3; ++i) {
+      if (!(math::abs(velocity[i] - gate_velocity_[i]) <= bound)) {
+        ++status_.velocity_samples_left_out_of_mean;
+        return false;
+      }
+    }
+  }
+  velocity_sum_m_s_ += velocity;
+  ++velocity_samples_;
+  return true;
 }
 
 template <typename T>

@@ -23,6 +23,7 @@ add_executable(core_tests
   rotor_mixer_test.cpp
   scalar_math_test.cpp
   thrust_vector_inversion_test.cpp
+  velocity_averaging_test.cpp
   yaw_wrap_test.cpp
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
