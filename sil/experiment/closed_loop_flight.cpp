@@ -1,5 +1,6 @@
 #include "sil/experiment/closed_loop_flight.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <numbers>
 
 #include "firmware/app/flight_controller.hpp"
+#include "firmware/estimation/inertial_navigation_filter.hpp"
 #include "firmware/guidance/reference_trajectory.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
@@ -70,6 +72,95 @@ class CanCodecLink {
 };
 
 template <typename T>
+typename fc::InertialNavigationFilter<T>::Params estimator_params(const FlightSpec& spec) {
+  typename fc::InertialNavigationFilter<T>::Params p{};
+  p.dt_s = static_cast<T>(kTick_s);
+  const double latency_s =
+      spec.estimator_pose_latency_ms >= 0.0 ? spec.estimator_pose_latency_ms * 1e-3 : spec.scenario.pose.latency_s;
+  p.pose_latency_ticks = static_cast<std::size_t>(std::llround(latency_s / kTick_s));
+  return p;
+}
+
+template <typename To, typename From, std::size_t N>
+std::array<To, N> cast_array(const std::array<From, N>& a) {
+  std::array<To, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<To>(a[i]);
+  return out;
+}
+
+/// The estimator in the loop and its accuracy against the truth, tick by tick.
+template <typename T>
+class EstimatorInLoop {
+ public:
+  bool configure(const FlightSpec& spec) {
+    return filter_.configure(estimator_params<T>(spec)) == fc::InertialNavigationFilter<T>::ConfigureResult::kOk;
+  }
+
+  fc::VehicleState<T> state(VehicleSimulation& vehicle) {
+    const fc::ImuSample<double> imu = vehicle.imu_sample();
+    const fc::PoseFix<double> fix = vehicle.pose_fix();
+    fc::ImuSample<T> imu_t;
+    imu_t.gyro_rad_s = cast_array<T>(imu.gyro_rad_s);
+    imu_t.specific_force_m_s2 = cast_array<T>(imu.specific_force_m_s2);
+    imu_t.valid = imu.valid;
+    fc::PoseFix<T> fix_t;
+    fix_t.position_m = cast_array<T>(fix.position_m);
+    fix_t.attitude_wxyz = cast_array<T>(fix.attitude_wxyz);
+    fix_t.valid = fix.valid;
+    const fc::VehicleState<T> estimate = filter_.update(imu_t, fix_t);
+    record(vehicle, estimate);
+    return estimate;
+  }
+
+  EstimatorAccuracy accuracy(const VehicleSimulation& vehicle) const {
+    EstimatorAccuracy a = accuracy_;
+    const double n = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      a.rms_position_err_m[i] = std::sqrt(sum_sq_p_[i] / n);
+      a.rms_velocity_err_m_s[i] = std::sqrt(sum_sq_v_[i] / n);
+      a.final_gyro_bias_err_rad_s[i] =
+          static_cast<double>(filter_.gyro_bias_rad_s()[static_cast<int>(i)]) - vehicle.imu_model().gyro_bias_rad_s()[i];
+    }
+    a.rms_attitude_err_rad = std::sqrt(sum_sq_att_ / n);
+    const auto& c = filter_.counters();
+    a.position_gated = c.position_gated;
+    a.attitude_gated = c.attitude_gated;
+    a.position_resets = c.position_resets;
+    a.imu_rejected = c.imu_invalid + c.imu_saturated;
+    a.fixes_used = c.fixes_used;
+    return a;
+  }
+
+ private:
+  void record(const VehicleSimulation& vehicle, const fc::VehicleState<T>& estimate) {
+    if (!filter_.initialized()) return;
+    const fc::VehicleState<double> truth = vehicle.truth();
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double ep = static_cast<double>(estimate.position_m[i]) - truth.position_m[i];
+      const double ev = static_cast<double>(estimate.velocity_m_s[i]) - truth.velocity_m_s[i];
+      sum_sq_p_[i] += ep * ep;
+      sum_sq_v_[i] += ev * ev;
+      accuracy_.max_position_err_m[i] = std::max(accuracy_.max_position_err_m[i], std::abs(ep));
+    }
+    const std::array<double, 4> qt = quaternion_from_euler(truth.euler_rad);
+    const auto& qe = filter_.output_attitude_wxyz();
+    double dot = 0.0;
+    for (std::size_t i = 0; i < 4; ++i) dot += qt[i] * static_cast<double>(qe[static_cast<int>(i)]);
+    const double angle = 2.0 * std::acos(std::min(1.0, std::abs(dot)));
+    sum_sq_att_ += angle * angle;
+    if (!filter_.health().pose) ++accuracy_.pose_unhealthy_ticks;
+    ++samples_;
+  }
+
+  fc::InertialNavigationFilter<T> filter_{};
+  EstimatorAccuracy accuracy_{};
+  std::array<double, 3> sum_sq_p_{};
+  std::array<double, 3> sum_sq_v_{};
+  double sum_sq_att_ = 0.0;
+  std::uint64_t samples_ = 0;
+};
+
+template <typename T>
 RunSummary fly_as(const FlightSpec& spec) {
   const auto wall_start = std::chrono::steady_clock::now();
   // The controller is large (fixed-size state only); keep it off the stack.
@@ -107,13 +198,26 @@ RunSummary fly_as(const FlightSpec& spec) {
                      spec.duration_s, spec.tilt_limit_deg);
   FlightLog log(spec.csv_path, spec.log_every_ticks);
   CanCodecLink<T> codec(spec.classic_state_codec);
+  const bool on_estimate = spec.state_source == StateSource::kEstimator;
+  auto estimator = std::make_unique<EstimatorInLoop<T>>();
+  if (on_estimate && !estimator->configure(spec)) {
+    std::fprintf(stderr, "estimator rejected its configuration\n");
+    RunSummary failed;
+    failed.finite = false;
+    return failed;
+  }
 
   const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / kTick_s));
   for (std::uint64_t k = 0; k <= ticks; ++k) {
     const double t_s = static_cast<double>(k) * kTick_s;
     const fc::VehicleState<double> truth = vehicle.truth();
-    const fc::VehicleState<double> sensed = vehicle.measure();
-    const fc::VehicleState<T> measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
+    fc::VehicleState<T> measured;
+    if (on_estimate) {
+      measured = estimator->state(vehicle);
+    } else {
+      const fc::VehicleState<double> sensed = vehicle.measure();
+      measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
+    }
     const fc::RotorCommand<T> command = controller->tick(measured, reference_for_controller.sample(static_cast<T>(t_s)));
 
     fc::RotorCommand<double> applied;
@@ -136,6 +240,7 @@ RunSummary fly_as(const FlightSpec& spec) {
   const fc::FlightControllerStatus<T>& status = controller->status();
   summary.limit_counts = {status.tilt_limited_count, status.thrust_limited_count, status.envelope_clamp_count,
                           status.mixer_saturation_count};
+  if (on_estimate) summary.estimator = estimator->accuracy(vehicle);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

@@ -17,10 +17,15 @@ enum class EnvelopeChoice { kPaper, kFeasible };
 /// Which configuration of the four laws flies: the paper's, or the flight configuration
 /// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 21).
 enum class ControllerProfile { kPaper, kFlight };
+/// What the controller flies on: the sensing chain's state (the truth, or the truth through
+/// SensorModel's noisy-state profile), or the onboard estimator fed by the raw IMU and the
+/// motion-capture pose fix (docs/estimation.md).
+enum class StateSource { kTruth, kEstimator };
 
 inline const char* precision_name(Precision p) { return p == Precision::kDouble ? "double" : "float"; }
 inline const char* envelope_name(EnvelopeChoice e) { return e == EnvelopeChoice::kPaper ? "paper" : "feasible"; }
 inline const char* profile_name(ControllerProfile p) { return p == ControllerProfile::kPaper ? "paper" : "flight"; }
+inline const char* state_source_name(StateSource s) { return s == StateSource::kTruth ? "truth" : "estimator"; }
 
 struct FlightSpec {
   fc::PositionLawKind controller = fc::PositionLawKind::kPpcNdicHdo;
@@ -46,6 +51,10 @@ struct FlightSpec {
   /// single-frame CAN FD one (the SIL's default).
   bool classic_state_codec = false;
   std::string csv_path;            ///< empty = no CSV.
+  StateSource state_source = StateSource::kTruth;
+  /// The pose latency the estimator compensates, ms; < 0: the pose model's own (a
+  /// characterised installation). 0 with a real latency is the uncompensated comparison.
+  double estimator_pose_latency_ms = -1.0;
 };
 
 }  // namespace sil

@@ -150,6 +150,8 @@ int main(int argc, char** argv) {
         r.spec.profile = o.scenario.profile;
         r.spec.reference = o.scenario.reference;
         r.spec.scenario = o.scenario.scenario;
+        r.spec.state_source = o.scenario.state_source;
+        r.spec.estimator_pose_latency_ms = o.scenario.estimator_pose_latency_ms;
         r.spec.scenario.disturbances.torque_reading = o.torque_reading;
         r.spec.log_every_ticks = o.log_every;
         r.spec.through_can_codec = o.through_can_codec;

@@ -29,6 +29,21 @@ struct LimitCounts {
 inline constexpr double kTumbleTilt_deg = 90.0;
 inline constexpr double kTumbleError_m = 5.0;
 
+/// How well the onboard estimator tracked the truth (runs flown on the estimate only).
+struct EstimatorAccuracy {
+  std::array<double, 3> rms_position_err_m{};     ///< output (present time) against the truth
+  std::array<double, 3> rms_velocity_err_m_s{};
+  double rms_attitude_err_rad = 0.0;              ///< angle of the rotation estimate -> truth
+  std::array<double, 3> max_position_err_m{};
+  std::array<double, 3> final_gyro_bias_err_rad_s{};  ///< estimated minus true, at the end
+  std::uint32_t position_gated = 0;
+  std::uint32_t attitude_gated = 0;
+  std::uint32_t position_resets = 0;
+  std::uint32_t imu_rejected = 0;
+  std::uint32_t fixes_used = 0;
+  std::uint64_t pose_unhealthy_ticks = 0;
+};
+
 struct RunSummary {
   /// max |e| per axis inside the paper's 18-22 s window; absent if the run did not reach it.
   std::optional<std::array<double, 3>> window_err_m;
@@ -52,6 +67,7 @@ struct RunSummary {
   double rotor_speed_max_rad_s = 0.0;
   double wall_time_s = 0.0;
   double final_time_s = 0.0;
+  std::optional<EstimatorAccuracy> estimator;  ///< absent unless the run flew on the estimate
 };
 
 class RunMetrics {

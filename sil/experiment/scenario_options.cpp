@@ -85,7 +85,14 @@ const char* scenario_option_usage() {
          "    --wind FX,FY,FZ  --wind-step T:FX,FY,FZ  --gust-rms-n S   (N, inertial, z down)\n"
          "    --disturbance-frequency-scale K  --disturbance-amplitude-scale K\n"
          "    --glitch T[:DX,DY,DZ]  --dropout T:LENGTH  --kick T[:VX,VY,VZ]\n"
-         "    --initial-offset X,Y,Z  --initial-velocity VX,VY,VZ  --seed N\n";
+         "    --initial-offset X,Y,Z  --initial-velocity VX,VY,VZ  --seed N\n"
+         "  onboard estimation (docs/estimation.md):\n"
+         "    --state-source truth|estimator   fly on the (sensed) truth, or on the estimator fed by\n"
+         "                                     the IMU and the motion-capture pose (default truth)\n"
+         "    --imu icm42688p|ideal  --imu-gyro-noise-scale K  --imu-accel-noise-scale K\n"
+         "    --pose-rate-hz F  --pose-latency-ms MS  --pose-position-noise-m S  --pose-attitude-noise-deg S\n"
+         "    --pose-dropout-probability P     (per frame)\n"
+         "    --estimator-latency-ms MS        latency the estimator compensates (default: the pose's)\n";
 }
 
 OptionResult apply_scenario_option(std::string_view name, std::string_view value, FlightSpec& spec) {
@@ -162,6 +169,34 @@ OptionResult apply_scenario_option(std::string_view name, std::string_view value
     ok = vector3(value, s.initial_offset_m);
   } else if (name == "--initial-velocity") {
     ok = vector3(value, s.initial_velocity_m_s);
+  } else if (name == "--state-source") {
+    ok = value == "truth" || value == "estimator";
+    if (ok) spec.state_source = value == "truth" ? StateSource::kTruth : StateSource::kEstimator;
+  } else if (name == "--estimator-latency-ms") {
+    ok = non_negative(value, v) && v <= 32.0;
+    if (ok) spec.estimator_pose_latency_ms = v;
+  } else if (name == "--imu") {
+    ok = value == "icm42688p" || value == "ideal";
+    if (ok) s.imu = value == "ideal" ? ImuParams::ideal() : ImuParams::icm42688p();
+  } else if (name == "--imu-gyro-noise-scale") {
+    ok = non_negative(value, v);
+    if (ok) s.imu.gyro.noise_density_per_rt_hz = ImuParams::icm42688p().gyro.noise_density_per_rt_hz * v;
+  } else if (name == "--imu-accel-noise-scale") {
+    ok = non_negative(value, v);
+    if (ok) s.imu.accel.noise_density_per_rt_hz = ImuParams::icm42688p().accel.noise_density_per_rt_hz * v;
+  } else if (name == "--pose-rate-hz") {
+    ok = positive(value, v) && v <= 1000.0;
+    if (ok) s.pose.frame_period_s = 1.0 / v;
+  } else if (name == "--pose-latency-ms") {
+    ok = non_negative(value, v) && v <= 32.0;
+    if (ok) s.pose.latency_s = v * 1e-3;
+  } else if (name == "--pose-position-noise-m") {
+    ok = channel_sigma(value, 1.0, s.pose.position_m);
+  } else if (name == "--pose-attitude-noise-deg") {
+    ok = channel_sigma(value, kDeg, s.pose.attitude_rad);
+  } else if (name == "--pose-dropout-probability") {
+    ok = non_negative(value, v) && v <= 1.0;
+    if (ok) s.pose.dropout_probability = v;
   } else if (name == "--seed") {
     long n = 0;
     ok = fc::hal::linux_host::to_long(value, 0, 2'000'000'000'000L, n);

@@ -163,6 +163,28 @@ void print_table(const std::vector<RunRecord>& runs) {
                 s.finite ? "yes" : "NO", s.tumbled ? " TUMBLED" : "");
   }
   std::printf("\n'in'/'OUT': every axis inside/outside the +-10 mm band between 18 s and 22 s.\n");
+  bool header = false;
+  for (const RunRecord& r : runs) {
+    if (!r.summary.estimator) continue;
+    if (!header) {
+      std::printf("\nflown on the estimate (docs/estimation.md); errors of the estimator's output against the truth:\n"
+                  "controller    prec   envelope | rms pos [mm] x y z     | max pos [mm] x y z     | rms vel [mm/s] x y z "
+                  "| rms att [deg] | gated pos/att | resets | bias err [deg/s] x y z\n");
+      header = true;
+    }
+    const EstimatorAccuracy& e = *r.summary.estimator;
+    std::printf("%-13s %-6s %-8s | %6.3f %6.3f %6.3f   | %6.3f %6.3f %6.3f   | %6.2f %6.2f %6.2f  | %8.4f      | %5u/%-5u   | %4u   "
+                "| %8.5f %8.5f %8.5f\n",
+                std::string(fc::position_law_name(r.spec.controller)).c_str(), precision_name(r.spec.precision),
+                envelope_name(r.spec.envelope), 1e3 * e.rms_position_err_m[0], 1e3 * e.rms_position_err_m[1],
+                1e3 * e.rms_position_err_m[2], 1e3 * e.max_position_err_m[0], 1e3 * e.max_position_err_m[1],
+                1e3 * e.max_position_err_m[2], 1e3 * e.rms_velocity_err_m_s[0], 1e3 * e.rms_velocity_err_m_s[1],
+                1e3 * e.rms_velocity_err_m_s[2], e.rms_attitude_err_rad * 180.0 / 3.14159265358979323846,
+                e.position_gated, e.attitude_gated, e.position_resets,
+                e.final_gyro_bias_err_rad_s[0] * 180.0 / 3.14159265358979323846,
+                e.final_gyro_bias_err_rad_s[1] * 180.0 / 3.14159265358979323846,
+                e.final_gyro_bias_err_rad_s[2] * 180.0 / 3.14159265358979323846);
+  }
 }
 
 }  // namespace sil

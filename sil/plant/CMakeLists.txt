@@ -3,6 +3,7 @@
 # firmware/interfaces (fc_interfaces), the standard library and Eigen.
 add_library(sil_plant STATIC
   disturbances.cpp
+  inertial_sensor_models.cpp
   quadrotor_plant.cpp
   sensor_model.cpp
   vehicle_simulation.cpp

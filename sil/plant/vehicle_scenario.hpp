@@ -10,6 +10,7 @@
 #include "firmware/interfaces/vehicle_io.hpp"
 #include "sil/plant/disturbances.hpp"
 #include "sil/plant/fault_schedule.hpp"
+#include "sil/plant/inertial_sensor_models.hpp"
 #include "sil/plant/plant_params.hpp"
 #include "sil/plant/sensor_model.hpp"
 #include "sil/plant/wind_model.hpp"
@@ -33,6 +34,10 @@ struct VehicleScenario {
   DisturbanceConfig disturbances{};
   WindParams wind{};
   SensorProfile sensors{};
+  /// The raw sensors an onboard estimator fuses (docs/estimation.md); read only by a run
+  /// that flies on the estimate, so they leave the truth-fed runs untouched.
+  ImuParams imu = ImuParams::icm42688p();
+  PoseFixParams pose{};
   FaultSchedule faults{};
   /// Initial position relative to where the reference starts (m), and initial velocity.
   std::array<double, 3> initial_offset_m{};

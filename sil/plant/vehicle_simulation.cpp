@@ -23,6 +23,8 @@ namespace {
 // reshuffle the other's draws.
 constexpr std::uint64_t kSensorStream = 0x5E5501ULL;
 constexpr std::uint64_t kWindStream = 0x3A1D02ULL;
+constexpr std::uint64_t kImuStream = 0x1A0003ULL;
+constexpr std::uint64_t kPoseStream = 0x905E04ULL;
 }  // namespace
 
 VehicleSimulation::VehicleSimulation(const VehicleScenario& scenario, const fc::VehicleState<double>& start,
@@ -31,6 +33,8 @@ VehicleSimulation::VehicleSimulation(const VehicleScenario& scenario, const fc::
       plant_(scenario.plant_params(), scenario.disturbances, plant_step_s),
       wind_(scenario.wind, scenario.seed * 0x9E3779B97F4A7C15ULL + kWindStream, tick_s),
       sensors_(scenario.sensors, scenario.seed * 0x9E3779B97F4A7C15ULL + kSensorStream, tick_s),
+      imu_(scenario.imu, scenario.seed * 0x9E3779B97F4A7C15ULL + kImuStream, tick_s),
+      pose_(scenario.pose, scenario.seed * 0x9E3779B97F4A7C15ULL + kPoseStream, tick_s),
       tick_s_(tick_s) {
   fc::VehicleState<double> initial = start;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -86,6 +90,33 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
   plant_.advance(tick_s_);
   ++tick_;
   measured_this_tick_ = false;
+  imu_this_tick_ = false;
+  pose_this_tick_ = false;
+}
+
+fc::ImuSample<double> VehicleSimulation::imu_sample() {
+  if (imu_this_tick_) return imu_sample_;
+  imu_sample_ = imu_.sample(plant_.state(), plant_.acceleration_m_s2(), plant_.params().gravity_m_s2);
+  imu_this_tick_ = true;
+  return imu_sample_;
+}
+
+fc::PoseFix<double> VehicleSimulation::pose_fix() {
+  if (pose_this_tick_) return pose_fix_;
+  fc::PoseFix<double> fix = pose_.sample(plant_.state());
+  const FaultSchedule& f = scenario_.faults;
+  const double t = static_cast<double>(tick_) * tick_s_;
+  if (fix.valid && glitch_pending_ && f.glitch_time_s >= 0.0 && t >= f.glitch_time_s - 0.5 * tick_s_) {
+    for (std::size_t i = 0; i < 3; ++i) fix.position_m[i] += f.glitch_position_m[i];
+    glitch_pending_ = false;
+  }
+  if (f.dropout_start_s >= 0.0 && t >= f.dropout_start_s - 0.5 * tick_s_ &&
+      t < f.dropout_start_s + f.dropout_length_s - 0.5 * tick_s_) {
+    fix.valid = false;
+  }
+  pose_fix_ = fix;
+  pose_this_tick_ = true;
+  return fix;
 }
 
 std::array<double, 3> VehicleSimulation::total_disturbance_force_N() const {

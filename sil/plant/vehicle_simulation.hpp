@@ -29,6 +29,16 @@ class VehicleSimulation {
   /// Holds `command` over one tick: wind and kick applied, the plant integrated.
   void step(const fc::RotorCommand<double>& command);
 
+  /// The raw IMU sample of this tick (body axes, the scenario's part), before step().
+  /// Memoised per tick like measure(); its draws come from a stream of their own.
+  fc::ImuSample<double> imu_sample();
+  /// The motion-capture pose delivered on this tick (valid on frame ticks only), with the
+  /// scenario's dropout (no fix over the interval) and glitch (the first fix delivered at
+  /// or after the glitch time carries the offset) applied. Memoised per tick.
+  fc::PoseFix<double> pose_fix();
+  const ImuModel& imu_model() const { return imu_; }
+  const PoseFixModel& pose_model() const { return pose_; }
+
   fc::VehicleState<double> truth() const { return plant_.state(); }
   double time_s() const { return plant_.time_s(); }
   const QuadrotorPlant& plant() const { return plant_; }
@@ -43,11 +53,18 @@ class VehicleSimulation {
   QuadrotorPlant plant_;
   WindModel wind_;
   SensorModel sensors_;
+  ImuModel imu_;
+  PoseFixModel pose_;
   double tick_s_;
   std::uint64_t tick_ = 0;
   std::array<double, 3> wind_N_{};
   fc::VehicleState<double> measured_{};
   bool measured_this_tick_ = false;
+  fc::ImuSample<double> imu_sample_{};
+  bool imu_this_tick_ = false;
+  fc::PoseFix<double> pose_fix_{};
+  bool pose_this_tick_ = false;
+  bool glitch_pending_ = true;
 };
 
 }  // namespace sil
