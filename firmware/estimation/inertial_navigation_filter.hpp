@@ -38,21 +38,29 @@ class InertialNavigationFilter {
   struct Params {
     T dt_s = T(0.001);
     T gravity_m_s2 = T(9.81);
+    // Defaults: the ICM-42688-P and the motion-capture figures of docs/estimation.md
+    // ("Tuning" derives each from the datasheet and the pose model).
     // Gyro: white noise density (rad/s/sqrt(Hz)), bias random walk (rad/s/sqrt(s)), prior.
-    T gyro_noise_density = T(2e-3);
-    T gyro_bias_random_walk = T(1e-4);
-    T gyro_bias_initial_sigma_rad_s = T(0.01);
+    T gyro_noise_density = T(5.0e-5);
+    T gyro_bias_random_walk = T(2e-5);
+    T gyro_bias_initial_sigma_rad_s = T(0.005);
+    T gyro_scale_error_sigma = T(0.005);          ///< scale + cross-axis, fraction of the rate
+    T gyro_scale_error_correlation_s = T(0.5);    ///< how long a manoeuvre's rate persists
     // Accelerometer and the inertial acceleration bias.
-    T accel_noise_density = T(5e-3);
-    T accel_bias_random_walk = T(2e-3);
+    T accel_noise_density = T(7.0e-4);
+    T accel_bias_random_walk = T(5e-4);
+    /// The body-axis accelerometer bias (offset, scale and cross-axis at 1 g) the inertial
+    /// bias state stands for: as the body turns at omega, R b_body moves at |omega| |b_body|,
+    /// added to the bias state's random walk (docs/estimation.md, "Decoupling").
+    T accel_body_bias_sigma_m_s2 = T(0.08);
     T accel_bias_initial_sigma_m_s2 = T(0.3);
     /// Correlation time of the attitude error, s: the tilt error times the specific force is
     /// an acceleration error the translational filter sees as extra white noise of density
     /// |f|^2 trace(P_theta) 2 tau (decoupling, docs/estimation.md).
-    T attitude_error_correlation_s = T(0.1);
+    T attitude_error_correlation_s = T(0.3);
     // The pose fix.
-    T pose_position_sigma_m = T(1.2e-3);
-    T pose_attitude_sigma_rad = T(4e-3);
+    T pose_position_sigma_m = T(1.0e-3);
+    T pose_attitude_sigma_rad = T(3.5e-3);
     std::size_t pose_latency_ticks = 5;
     T initial_velocity_sigma_m_s = T(0.5);
     // Gating and health.
@@ -90,7 +98,11 @@ class InertialNavigationFilter {
     for (T n : noises) {
       if (!(n > T(0)) || !math::is_finite(n)) return ConfigureResult::kInvalidNoise;
     }
-    if (!(p.attitude_error_correlation_s >= T(0))) return ConfigureResult::kInvalidNoise;
+    if (!(p.attitude_error_correlation_s >= T(0)) || !(p.gyro_scale_error_sigma >= T(0)) ||
+        !(p.accel_body_bias_sigma_m_s2 >= T(0)) ||
+        !(p.gyro_scale_error_correlation_s >= T(0))) {
+      return ConfigureResult::kInvalidNoise;
+    }
     if (p.pose_latency_ticks > kMaxDelayTicks) return ConfigureResult::kLatencyTooLong;
     if (!(p.position_gate_chi2 > T(0)) || !(p.attitude_gate_chi2 > T(0)) || p.reset_after_rejections == 0 ||
         !(p.gyro_range_rad_s > T(0)) || !(p.accel_range_m_s2 > T(0))) {
@@ -119,7 +131,8 @@ class InertialNavigationFilter {
   /// One 1 kHz tick: this tick's IMU sample and the pose fix delivered on it (valid or not).
   /// Returns the estimate at this tick; NaN everywhere until the first fix initialises it.
   VehicleState<T> update(const ImuSample<T>& imu_in, const PoseFix<T>& fix) {
-    ImuSample<T> imu = accept_imu(imu_in);
+    const ImuSample<T> imu = accept_imu(imu_in);
+    push(imu);  // buffered(0) is now this tick's sample
     position_updated_ = false;
     attitude_updated_ = false;
     const std::size_t lag = params_.pose_latency_ticks;
@@ -127,18 +140,18 @@ class InertialNavigationFilter {
     if (!initialized_) {
       if (fix.valid && fix_finite(fix)) corrected = initialize(fix);
     } else {
-      // Bring the fusion horizon to the time this tick's fix describes (t_k - lag).
-      if (buffer_count_ > lag) propagate_fusion(buffered(lag));
+      // Bring the fusion horizon to the time this tick's fix describes (t_k - lag): one step
+      // over [t_{k-lag-1}, t_{k-lag}] with the samples at both ends.
+      if (buffer_count_ > lag + 1) propagate_fusion(buffered(lag + 1), buffered(lag));
       if (fix.valid) corrected = correct(fix);
     }
     if (initialized_) {
       if (corrected) {
         replay_output(lag);
-      } else if (buffer_count_ > 0) {
-        propagate_strapdown(buffered(0), output_q_, output_p_, output_v_);
+      } else if (buffer_count_ > 1) {
+        propagate_strapdown(buffered(1), buffered(0), output_q_, output_p_, output_v_);
       }
     }
-    push(imu);
     health_.pose = initialized_ && tick_ - last_accepted_tick_ <= params_.pose_timeout_ticks;
     ++tick_;
     return estimate(imu);
@@ -245,7 +258,7 @@ class InertialNavigationFilter {
     if (buffer_count_ < kBufferSize) ++buffer_count_;
   }
 
-  /// The sample pushed `age` ticks before the newest (age 0: the previous tick's sample).
+  /// The sample pushed `age` ticks before the newest (age 0: this tick's).
   const BufferedImu& buffered(std::size_t age) const {
     return buffer_[(buffer_head_ + kBufferSize - 1 - age) % kBufferSize];
   }
@@ -289,22 +302,28 @@ class InertialNavigationFilter {
     return true;
   }
 
-  /// One strapdown step over dt with one IMU sample (the state's own biases removed).
-  void propagate_strapdown(const BufferedImu& s, Vec4<T>& q, Vec3<T>& p, Vec3<T>& v) const {
+  /// One strapdown step over [t_j, t_j + dt] from the samples at its two ends (trapezoidal
+  /// mean rate and specific force; the force rotated with the attitude at mid-step), the
+  /// state's own biases removed.
+  void propagate_strapdown(const BufferedImu& start, const BufferedImu& end, Vec4<T>& q, Vec3<T>& p,
+                           Vec3<T>& v) const {
     const T dt = params_.dt_s;
-    const Vec3<T> omega = s.gyro_rad_s - gyro_bias_;
-    // a = R f + g e_z - b_a: specific force to inertial kinematic acceleration (z down).
-    Vec3<T> a = rotation(q) * s.specific_force_m_s2 - accel_bias_;
+    const Vec3<T> theta = (T(0.5) * (start.gyro_rad_s + end.gyro_rad_s) - gyro_bias_) * dt;
+    const Vec3<T> f = T(0.5) * (start.specific_force_m_s2 + end.specific_force_m_s2);
+    // a = R_mid f + g e_z - b_a, R_mid = R (I + [theta/2 x]): specific force to the inertial
+    // kinematic acceleration (z down).
+    Vec3<T> a = rotation(q) * (f + T(0.5) * theta.cross(f)) - accel_bias_;
     a[2] += params_.gravity_m_s2;
     p += v * dt + a * (T(0.5) * dt * dt);
     v += a * dt;
-    q = rotate_by(q, omega * dt);
+    q = rotate_by(q, theta);
   }
 
-  void propagate_fusion(const BufferedImu& s) {
+  void propagate_fusion(const BufferedImu& start, const BufferedImu& end) {
     const T dt = params_.dt_s;
-    const Vec3<T> omega = s.gyro_rad_s - gyro_bias_;
-    propagate_strapdown(s, q_, p_, v_);
+    const Vec3<T> omega = T(0.5) * (start.gyro_rad_s + end.gyro_rad_s) - gyro_bias_;
+    const Vec3<T> specific_force = T(0.5) * (start.specific_force_m_s2 + end.specific_force_m_s2);
+    propagate_strapdown(start, end, q_, p_, v_);
     // Attitude error: dtheta' = -[omega x] dtheta - db_g + n_g, db_g' = n_b; Phi by blocks.
     const Mat3<T> A = Mat3<T>::Identity() - skew(omega) * dt;
     const Mat3<T> P11 = attitude_P_.template topLeftCorner<3, 3>();
@@ -312,7 +331,13 @@ class InertialNavigationFilter {
     const Mat3<T> P22 = attitude_P_.template bottomRightCorner<3, 3>();
     const Mat3<T> AP12 = A * P12;
     Mat3<T> n11 = A * P11 * A.transpose() - dt * (AP12 + AP12.transpose()) + (dt * dt) * P22;
-    n11.diagonal().array() += math::square(params_.gyro_noise_density) * dt;
+    // Gyro white noise, plus the unmodelled scale-factor and cross-axis errors as white noise
+    // of the equivalent density (sigma_s |omega|)^2 2 tau_s (docs/estimation.md, "Tuning").
+    const T q_gyro = (math::square(params_.gyro_noise_density) +
+                      math::square(params_.gyro_scale_error_sigma) * omega.squaredNorm() * T(2) *
+                          params_.gyro_scale_error_correlation_s) *
+                     dt;
+    n11.diagonal().array() += q_gyro;
     const Mat3<T> n12 = AP12 - dt * P22;
     Mat3<T> n22 = P22;
     n22.diagonal().array() += math::square(params_.gyro_bias_random_walk) * dt;
@@ -323,9 +348,11 @@ class InertialNavigationFilter {
     // Translation, per axis: x = (p, v, b_a), Phi = [1 dt -dt^2/2; 0 1 -dt; 0 0 1].
     const T tilt_var = P11.trace();
     const T q_v = (math::square(params_.accel_noise_density) +
-                   s.specific_force_m_s2.squaredNorm() * tilt_var * T(2) * params_.attitude_error_correlation_s) *
+                   specific_force.squaredNorm() * tilt_var * T(2) * params_.attitude_error_correlation_s) *
                   dt;
-    const T q_b = math::square(params_.accel_bias_random_walk) * dt;
+    const T q_b = (math::square(params_.accel_bias_random_walk) +
+                   omega.squaredNorm() * math::square(params_.accel_body_bias_sigma_m_s2)) *
+                  dt;
     Mat3<T> phi = Mat3<T>::Identity();
     phi(0, 1) = dt;
     phi(0, 2) = T(-0.5) * dt * dt;
@@ -430,8 +457,10 @@ class InertialNavigationFilter {
     output_q_ = q_;
     output_p_ = p_;
     output_v_ = v_;
-    const std::size_t n = lag < buffer_count_ ? lag : buffer_count_;
-    for (std::size_t age = n; age-- > 0;) propagate_strapdown(buffered(age), output_q_, output_p_, output_v_);
+    const std::size_t n = lag + 1 < buffer_count_ ? lag : buffer_count_ - 1;
+    for (std::size_t age = n; age > 0; --age) {
+      propagate_strapdown(buffered(age), buffered(age - 1), output_q_, output_p_, output_v_);
+    }
   }
 
   VehicleState<T> estimate(const ImuSample<T>& imu) const {
@@ -455,7 +484,7 @@ class InertialNavigationFilter {
     return s;
   }
 
-  static constexpr std::size_t kBufferSize = kMaxDelayTicks + 1;
+  static constexpr std::size_t kBufferSize = kMaxDelayTicks + 2;
 
   Params params_{};
   bool initialized_ = false;

@@ -27,3 +27,13 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 gtest_discover_tests(core_tests)
+
+# --- Onboard estimation (docs/estimation.md): the plant's raw sensors and the estimator,
+# judged against the plant's truth on seeded runs (links the plant: the truth it needs).
+add_executable(estimation_tests
+  inertial_navigation_filter_test.cpp
+  inertial_sensor_models_test.cpp
+  estimator_flight_test.cpp
+)
+target_link_libraries(estimation_tests PRIVATE fc_core sil_plant sil_experiment GTest::gtest_main fc_warnings)
+gtest_discover_tests(estimation_tests)
