@@ -52,7 +52,7 @@ class InertialNavigationFilter {
     /// The body-axis accelerometer bias (offset, scale and cross-axis at 1 g) the inertial
     /// bias state stands for: as the body turns at omega, R b_body moves at |omega| |b_body|,
     /// added to the bias state's random walk (docs/estimation.md, "Decoupling").
-    T accel_body_bias_sigma_m_s2 = T(0.08);
+    T accel_body_bias_sigma_m_s2 = T(0.05);
     T accel_bias_initial_sigma_m_s2 = T(0.3);
     /// Correlation time of the attitude error, s: the tilt error times the specific force is
     /// an acceleration error the translational filter sees as extra white noise of density
@@ -346,10 +346,13 @@ class InertialNavigationFilter {
     attitude_P_.template bottomLeftCorner<3, 3>() = n12.transpose();
     attitude_P_.template bottomRightCorner<3, 3>() = n22;
     // Translation, per axis: x = (p, v, b_a), Phi = [1 dt -dt^2/2; 0 1 -dt; 0 0 1].
-    const T tilt_var = P11.trace();
-    const T q_v = (math::square(params_.accel_noise_density) +
-                   specific_force.squaredNorm() * tilt_var * T(2) * params_.attitude_error_correlation_s) *
-                  dt;
+    // The attitude error enters the acceleration as R (dtheta x f) = -R [f x] dtheta: per
+    // inertial axis a variance diag(M P_theta M^T), M = R [f x], taken as white noise of the
+    // equivalent density (that variance times 2 tau, tau its correlation time).
+    const Mat3<T> M = rotation(q_) * skew(specific_force);
+    const Vec3<T> accel_error_var = (M * P11 * M.transpose()).diagonal();
+    const T q_accel = math::square(params_.accel_noise_density);
+    const T coupling = T(2) * params_.attitude_error_correlation_s;
     const T q_b = (math::square(params_.accel_bias_random_walk) +
                    omega.squaredNorm() * math::square(params_.accel_body_bias_sigma_m_s2)) *
                   dt;
@@ -357,9 +360,10 @@ class InertialNavigationFilter {
     phi(0, 1) = dt;
     phi(0, 2) = T(-0.5) * dt * dt;
     phi(1, 2) = -dt;
-    for (Mat3<T>& P : translation_P_) {
+    for (int i = 0; i < 3; ++i) {
+      Mat3<T>& P = translation_P_[static_cast<std::size_t>(i)];
       Mat3<T> n = phi * P * phi.transpose();
-      n(1, 1) += q_v;
+      n(1, 1) += (q_accel + accel_error_var[i] * coupling) * dt;
       n(2, 2) += q_b;
       P = T(0.5) * (n + n.transpose());
     }
