@@ -1,6 +1,7 @@
 // Compiles the control core once per supported scalar type, under the project's full
 // warning set (a float build that silently promotes to double fails -Wdouble-promotion).
 #include "firmware/app/flight_controller.hpp"
+#include "firmware/estimation/inertial_navigation_filter.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "firmware/guidance/reference_trajectory.hpp"
 
@@ -13,4 +14,6 @@ template class ReferenceTrajectory<float>;
 template class ReferenceTrajectory<double>;
 template class MinimumJerkPath<float>;
 template class MinimumJerkPath<double>;
+template class InertialNavigationFilter<float>;
+template class InertialNavigationFilter<double>;
 }  // namespace fc

@@ -306,6 +306,18 @@ std::string scenario_command_line(const FlightSpec& spec) {
   add("--initial-offset", triple(s.initial_offset_m));
   add("--initial-velocity", triple(s.initial_velocity_m_s));
   add("--seed", std::to_string(s.seed));
+  if (spec.state_source == StateSource::kEstimator) {
+    // Only for runs on the estimate, so every truth-fed command line stays as it was. The
+    // IMU is named by part (its per-unit errors come from the seed); noise scales are not
+    // reproduced here.
+    add("--state-source", "estimator");
+    add("--pose-rate-hz", number(1.0 / s.pose.frame_period_s));
+    add("--pose-latency-ms", number(s.pose.latency_s * 1e3));
+    add("--pose-position-noise-m", number(s.pose.position_m.white_sigma));
+    add("--pose-attitude-noise-deg", number(s.pose.attitude_rad.white_sigma / kDeg));
+    add("--pose-dropout-probability", number(s.pose.dropout_probability));
+    if (spec.estimator_pose_latency_ms >= 0.0) add("--estimator-latency-ms", number(spec.estimator_pose_latency_ms));
+  }
   return out;
 }
 
