@@ -1,0 +1,147 @@
+// The flight mode machine: which mode the vehicle is in, what the rotors get, and which
+// reference the flight controller tracks, decided once per 1 kHz tick from explicit inputs
+// (the time, the newest state and its age, the ground-station link's age, the boot health and
+// one command). Platform-free: no HAL, no clock of its own, no heap, no exceptions, fixed size,
+// so host tests drive it tick by tick. Diagram and transition table: firmware/app/README.md;
+// the failsafe descent and the authority check: docs/flight-modes.md.
+//
+// One tick (update()):
+//   1. kill: from every mode to disarmed, rotors stopped on this very tick (never refused);
+//   2. the stated conditions (state lost, link lost or back, timeouts, arrival, touchdown);
+//   3. the command, accepted only where the table allows it, otherwise refused with a reason
+//      (CommandResult, counted per reason; arm refusals also per pre-arm reason);
+//   4. the output for the mode now.
+// Never a silent re-arm: the only way out of disarmed is an accepted arm command.
+// Bad input: a non-finite or implausible state is "no state"; a time that runs backwards
+// counts as no time elapsed; a command kind outside the enum is refused (kUnknownCommand).
+// Cost: bounded, one reference sample and at most kMaxWaypoints comparisons per tick; a
+// go-to or reference command also builds a reference (a few hundred flops, on that tick only).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/app/failsafe_descent.hpp"
+#include "firmware/app/flight_controller.hpp"
+#include "firmware/app/flight_mode.hpp"
+#include "firmware/app/flight_mode_config.hpp"
+#include "firmware/app/trajectory_admission.hpp"
+#include "firmware/guidance/reference_trajectory.hpp"
+#include "firmware/interfaces/vehicle_io.hpp"
+
+namespace fc::app {
+
+/// Boot and system health for the pre-arm checks. The defaults refuse: a caller that does not
+/// report its health cannot arm.
+struct HealthInputs {
+  bool fault_record_unread = true;            ///< the previous run's fault record not yet read
+  bool crystal_running = false;               ///< the system clock runs from the crystal (HSE)
+  bool watchdog_reset_unacknowledged = true;  ///< a watchdog reset since the last acknowledge
+  bool parameters_valid = false;              ///< the flight parameters configured
+  bool escs_reporting = false;                ///< every ESC reported within its timeout
+};
+
+template <typename T>
+struct FlightModeInputs {
+  std::uint64_t now_us = 0;
+  bool has_state = false;            ///< a state sample was received (ever)
+  std::uint64_t state_time_us = 0;   ///< when the newest was received
+  VehicleState<T> state{};
+  bool has_link = false;             ///< a ground-station message was received (ever)
+  std::uint64_t link_time_us = 0;    ///< when the newest was received
+  HealthInputs health{};
+  FlightCommand<T> command{};
+};
+
+template <typename T>
+struct FlightModeOutput {
+  FlightMode mode = FlightMode::kDisarmed;
+  RotorDrive drive = RotorDrive::kStopped;
+  PositionReference<T> reference{};  ///< what the controller tracks (kClosedLoop only)
+  RotorCommand<T> rotor_command{};   ///< the rotor speeds for kStopped, kIdle and kOpenLoop
+  bool start_flight = false;         ///< reset the controller before this tick's closed-loop run
+  CommandResult command_result = CommandResult::kNoCommand;
+};
+
+struct FlightModeCounters {
+  std::array<std::uint32_t, kCommandResultCount> command_results{};  ///< every command, by result
+  std::array<std::uint32_t, kCommandResultCount> arm_refusals{};     ///< arm commands refused, by reason
+  std::array<std::uint32_t, kAutoTransitionCount> auto_transitions{};
+  std::array<std::uint32_t, kFlightModeCount> mode_entries{};
+  std::uint32_t kills = 0;
+  std::uint32_t arms = 0;
+  std::uint32_t time_reversals = 0;  ///< ticks whose now_us was before the mode's start (taken as no time elapsed)
+};
+
+template <typename T>
+class FlightModeMachine {
+ public:
+  using ReferenceParams = typename ReferenceTrajectory<T>::Params;
+
+  /// False (nothing changes) for an invalid configuration; the machine then stays disarmed
+  /// and refuses arming with kParametersInvalid.
+  bool configure(const FlightModeConfig<T>& config, const ReferenceParams& reference_shapes) {
+    if (!config.valid()) return false;
+    config_ = config;
+    shapes_ = reference_shapes;
+    configured_ = true;
+    return true;
+  }
+
+  FlightModeOutput<T> update(const FlightModeInputs<T>& in);
+
+  FlightMode mode() const { return mode_; }
+  const FlightModeCounters& counters() const { return counters_; }
+  const FlightModeConfig<T>& config() const { return config_; }
+  /// The pre-arm checks alone (what an arm command would answer now), for status reports.
+  CommandResult pre_arm_check(const FlightModeInputs<T>& in) const;
+  /// The hover point (meaningful in hover and failsafe-hold).
+  const Vec3<T>& hover_point_m() const { return hover_point_m_; }
+
+ private:
+  struct Facts {
+    bool state_ok = false;  ///< fresh and plausible
+    bool state_fresh = false;
+    bool link_ok = false;
+  };
+
+  Facts facts(const FlightModeInputs<T>& in) const;
+  T seconds_since(std::uint64_t since_us, std::uint64_t now_us) const;
+  void enter(FlightMode mode, std::uint64_t now_us);
+  void auto_transition(AutoTransition cause, FlightMode to, std::uint64_t now_us);
+  void apply_conditions(const FlightModeInputs<T>& in, const Facts& f);
+  CommandResult apply_command(const FlightModeInputs<T>& in);
+  CommandResult start_segment(const Vec3<T>& from_m, const Vec3<T>& to_m, T yaw_rad);
+  void start_hover(const Vec3<T>& point_m, T yaw_rad);
+  void start_land(const Vec3<T>& from_m, T yaw_rad);
+  PositionReference<T> land_reference(T elapsed_s) const;
+  bool settled_at_hover(const VehicleState<T>& s) const;
+  bool touchdown_now(const VehicleState<T>& s, const PositionReference<T>& ref) const;
+  FlightModeOutput<T> output(const FlightModeInputs<T>& in);
+
+  FlightModeConfig<T> config_{};
+  ReferenceParams shapes_{};
+  bool configured_ = false;
+
+  FlightMode mode_ = FlightMode::kDisarmed;
+  std::uint64_t mode_since_us_ = 0;
+  Vec3<T> ground_point_m_ = Vec3<T>::Zero();  ///< where the vehicle armed
+  T ground_yaw_rad_ = T(0);
+  Vec3<T> hover_point_m_ = Vec3<T>::Zero();
+  T hover_yaw_rad_ = T(0);
+  ReferenceTrajectory<T> reference_{};   ///< the takeoff or go-to segment, or the guidance reference
+  bool reference_has_end_ = false;       ///< a segment path: hover when it ends
+  Vec3<T> land_start_m_ = Vec3<T>::Zero();
+  T land_yaw_rad_ = T(0);
+  PositionReference<T> last_reference_{};  ///< the last closed-loop reference output
+  bool touchdown_holding_ = false;
+  std::uint64_t touchdown_since_us_ = 0;
+  bool recovery_holding_ = false;
+  std::uint64_t recovery_since_us_ = 0;
+  bool start_flight_pending_ = false;
+  FlightModeCounters counters_{};
+};
+
+}  // namespace fc::app
+
+#include "firmware/app/flight_mode_machine_impl.hpp"
