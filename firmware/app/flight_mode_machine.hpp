@@ -31,6 +31,14 @@
 
 namespace fc::app {
 
+namespace mode_detail {
+/// A valid configuration's time (> 0, finite) in whole microseconds, rounded.
+template <typename T>
+std::uint64_t s_to_us(T seconds) {
+  return static_cast<std::uint64_t>(seconds * T(1e6) + T(0.5));
+}
+}  // namespace mode_detail
+
 /// Boot and system health for the pre-arm checks. The defaults refuse: a caller that does not
 /// report its health cannot arm.
 struct HealthInputs {
@@ -79,11 +87,19 @@ class FlightModeMachine {
   using ReferenceParams = typename ReferenceTrajectory<T>::Params;
 
   /// False (nothing changes) for an invalid configuration; the machine then stays disarmed
-  /// and refuses arming with kParametersInvalid.
+  /// and refuses arming with kParametersInvalid. `reference_shapes`: the helix, lemniscate and
+  /// waypoint shapes a start-reference command flies (kind and start point are set per command).
   bool configure(const FlightModeConfig<T>& config, const ReferenceParams& reference_shapes) {
+    if (!configure(config)) return false;
+    shapes_ = reference_shapes;
+    return true;
+  }
+  /// The same with the guidance's default shapes.
+  bool configure(const FlightModeConfig<T>& config) {
     if (!config.valid()) return false;
     config_ = config;
-    shapes_ = reference_shapes;
+    state_timeout_us_ = mode_detail::s_to_us(config.state_timeout_s);
+    link_timeout_us_ = mode_detail::s_to_us(config.link_timeout_s);
     configured_ = true;
     return true;
   }
@@ -122,6 +138,8 @@ class FlightModeMachine {
   FlightModeConfig<T> config_{};
   ReferenceParams shapes_{};
   bool configured_ = false;
+  std::uint64_t state_timeout_us_ = 0;  ///< ages are compared in whole microseconds (inclusive)
+  std::uint64_t link_timeout_us_ = 0;
 
   FlightMode mode_ = FlightMode::kDisarmed;
   std::uint64_t mode_since_us_ = 0;

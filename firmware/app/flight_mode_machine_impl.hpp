@@ -21,11 +21,10 @@ T us_to_s(std::uint64_t us) {
 template <typename T>
 typename FlightModeMachine<T>::Facts FlightModeMachine<T>::facts(const FlightModeInputs<T>& in) const {
   using mode_detail::age_us;
-  using mode_detail::us_to_s;
   Facts f;
-  f.state_fresh = in.has_state && us_to_s<T>(age_us(in.state_time_us, in.now_us)) <= config_.state_timeout_s;
+  f.state_fresh = in.has_state && age_us(in.state_time_us, in.now_us) <= state_timeout_us_;
   f.state_ok = f.state_fresh && detail::plausible_state(in.state);
-  f.link_ok = in.has_link && us_to_s<T>(age_us(in.link_time_us, in.now_us)) <= config_.link_timeout_s;
+  f.link_ok = in.has_link && age_us(in.link_time_us, in.now_us) <= link_timeout_us_;
   return f;
 }
 
@@ -113,7 +112,7 @@ CommandResult FlightModeMachine<T>::start_segment(const Vec3<T>& from_m, const V
   params.kind = ReferenceKind::kWaypoints;
   params.start_position_m = from_m;
   params.start_yaw_rad = yaw_rad;
-  params.waypoints = WaypointList<T>{};
+  params.waypoints.count = 0;  // one segment: from_m to to_m
   params.waypoints.add(to_m - from_m);
   params.waypoint_limits = config_.segment_limits;
   const CommandResult admitted = admit_reference(params, config_, reference_);

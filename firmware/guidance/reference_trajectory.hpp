@@ -1,7 +1,9 @@
 // One reference object for every kind of flight (ReferenceKind), of fixed size, no heap,
 // no virtual calls: a tagged class whose sample() switches on the configured kind.
 //
-//   kPaperHelix  the paper's HelixTrajectory, bit for bit (ignores the start point).
+//   kPaperHelix  the paper's HelixTrajectory, bit for bit while |w t| <= kPaperHelixExactPhaseRad
+//                (ignores the start point); beyond, the same formulas at the phase reduced to
+//                [-pi, pi] (periodic_phase.hpp), so a sample costs the same after an hour.
 //   kHelix       the paper's helix shape shifted to start at the start point, run on the
 //                start ramp's warped time (start_ramp.hpp): at rest, zero acceleration at t = 0.
 //   kLemniscate  a horizontal figure eight at the start altitude, same warp and start.
@@ -10,7 +12,9 @@
 //                the start point), then the last waypoint held.
 // Equations: docs/derivation.md §20. t_s is the time since the reference began (s); for every
 // kind but kPaperHelix a negative t_s gives the start point at rest.
-// Cost: bounded for any t_s (one sin/cos pair, or at most 8 comparisons); no loop over time.
+// Cost: bounded for any t_s (one sin/cos pair of an argument in [-pi, pi] -- or, for
+// kPaperHelix below kPaperHelixExactPhaseRad, of at most that -- or at most 8 comparisons);
+// no loop over time.
 // Bad input: configure() refuses bad parameters (ConfigureResult) and keeps the previous
 // configuration; a non-finite t_s returns the sample at t = 0 (the start point at rest, a
 // place the vehicle has been) and counts in rejected_time_count().
@@ -23,6 +27,7 @@
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "firmware/guidance/lemniscate_shape.hpp"
 #include "firmware/guidance/minimum_jerk_path.hpp"
+#include "firmware/guidance/periodic_phase.hpp"
 #include "firmware/guidance/reference_kind.hpp"
 #include "firmware/guidance/start_ramp.hpp"
 
@@ -79,7 +84,10 @@ class ReferenceTrajectory {
     }
     switch (params_.kind) {
       case ReferenceKind::kPaperHelix:
-        return paper_helix_.sample(t_s);
+        if (math::abs(paper_helix_.angular_rate_rad_s * t_s) <= T(kPaperHelixExactPhaseRad)) {
+          return paper_helix_.sample(t_s);
+        }
+        return paper_helix_reduced(t_s);
       case ReferenceKind::kHelix: {
         const WarpedTime<T> warp = start_ramp_warp(t_s, params_.ramp_time_s);
         return compose_warped(params_.start_position_m, params_.start_yaw_rad, params_.helix.point(warp.tau_s), warp);
@@ -101,6 +109,20 @@ class ReferenceTrajectory {
     return hold;
   }
 
+  /// Up to this |w t| kPaperHelix is HelixTrajectory::sample() itself (what every recorded
+  /// experiment flew); 128 rad is 256 s of the paper's helix, below the 201 rad (2^7 pi / 2)
+  /// from which newlib's sinf/cosf leave their cheap argument reduction. At the switch the two
+  /// differ by the rounding of w t only (float: ulp(128) = 7.6e-6 rad, under 8 um on the 1 m
+  /// radius).
+  static constexpr double kPaperHelixExactPhaseRad = 128.0;
+
+  /// The argument sample() passes to sin and cos for kPaperHelix at t_s.
+  T paper_helix_phase_rad(T t_s) const {
+    const T w = paper_helix_.angular_rate_rad_s;
+    if (math::abs(w * t_s) <= T(kPaperHelixExactPhaseRad)) return w * t_s;
+    return periodic_phase_rad(w, t_s);
+  }
+
   ReferenceKind kind() const { return params_.kind; }
   const Params& params() const { return params_; }
   /// The segment timing of kWaypoints (valid after a kWaypoints configure()).
@@ -110,6 +132,21 @@ class ReferenceTrajectory {
  private:
   // The waypoint segments are already functions of t: identity warp.
   static constexpr WarpedTime<T> kUnitWarp{T(0), T(1), T(0)};
+
+  // HelixTrajectory::sample()'s formulas at the reduced phase (x = R sin, y = R cos, yaw = A cos).
+  PositionReference<T> paper_helix_reduced(T t_s) const {
+    const HelixTrajectory<T>& h = paper_helix_;
+    const T w = h.angular_rate_rad_s;
+    const T phase = periodic_phase_rad(w, t_s);
+    const T s = math::sin(phase);
+    const T c = math::cos(phase);
+    PositionReference<T> ref;
+    ref.position_m = Vec3<T>(h.radius_m * s, h.radius_m * c, h.start_altitude_z_m + h.climb_rate_z_m_s * t_s);
+    ref.velocity_m_s = Vec3<T>(h.radius_m * w * c, -h.radius_m * w * s, h.climb_rate_z_m_s);
+    ref.accel_m_s2 = Vec3<T>(-h.radius_m * w * w * s, -h.radius_m * w * w * c, T(0));
+    ref.yaw_rad = h.yaw_amplitude_rad * c;
+    return ref;
+  }
 
   static ConfigureResult check(const Params& params) {
     if (reference_kind_name(params.kind) == "unknown") return ConfigureResult::kUnknownKind;

@@ -14,7 +14,9 @@ inline constexpr std::size_t kMaxWaypoints = 8;
 
 template <typename T>
 struct WaypointList {
-  std::array<Vec3<T>, kMaxWaypoints> offsets_m{};
+  /// Zeroed, unused entries included: Eigen's default constructor leaves a vector
+  /// uninitialised, and a copied list would otherwise copy indeterminate values.
+  std::array<Vec3<T>, kMaxWaypoints> offsets_m = zeroed();
   std::size_t count = 0;  ///< configure() refuses a count above kMaxWaypoints.
 
   /// Appends one waypoint; false (list unchanged) when full.
@@ -31,6 +33,12 @@ struct WaypointList {
     count = 0;
     for (const Vec3<T>& offset : offsets) offsets_m[count++] = offset;
     return true;
+  }
+
+  static std::array<Vec3<T>, kMaxWaypoints> zeroed() {
+    std::array<Vec3<T>, kMaxWaypoints> offsets;
+    for (Vec3<T>& offset : offsets) offset.setZero();
+    return offsets;
   }
 
   /// The default: a 1 m square, climbing 0.25 m per side (z down), ending 1 m above the start.

@@ -27,3 +27,16 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 gtest_discover_tests(core_tests)
+
+# Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
+# the long-flight reference phase.
+add_executable(flight_mode_tests
+  flight_mode_admission_test.cpp
+  flight_mode_arming_test.cpp
+  flight_mode_failsafe_test.cpp
+  flight_mode_transition_test.cpp
+  reference_long_flight_test.cpp
+)
+target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+target_include_directories(flight_mode_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(flight_mode_tests)
