@@ -19,9 +19,9 @@ struct FlightModeConfig {
   T lift_min_over_weight = T(0.25);
   T lift_max_over_weight = T(2.5);
   /// Share of the tilt/lift authority a reference's feed-forward acceleration may use; the
-  /// rest is left to the feedback (tracking error, disturbances). One half: the paper's
-  /// harmonic disturbance is about 1 m/s^2 where the authority at the 45 deg tilt is 9.8 m/s^2
-  /// horizontally, so a half share leaves several times the disturbance for the loop.
+  /// rest is left to the feedback (tracking error, disturbances). One half: the paper's force
+  /// disturbance (1.6, 1.6, 0.8) N on 0.8 kg is 2.8 m/s^2 horizontally at most; the other half
+  /// of the 9.8 m/s^2 horizontal authority at 45 deg (4.9 m/s^2) covers it with margin.
   T reference_authority_share = T(0.5);
 
   // --- Freshness.
