@@ -14,3 +14,8 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   target_link_libraries(no_heap_test PRIVATE fc_core sil_plant GTest::gtest fc_warnings)
   gtest_discover_tests(no_heap_test)
 endif()
+
+# Flight mode machine (issue 9) flying the controller against the plant.
+add_executable(flight_mode_closed_loop_tests flight_mode_closed_loop_test.cpp)
+target_link_libraries(flight_mode_closed_loop_tests PRIVATE sil_experiment GTest::gtest_main fc_warnings)
+gtest_discover_tests(flight_mode_closed_loop_tests)
