@@ -10,7 +10,8 @@
 // T_stop = descent_stop_after_s (flight_mode_config.hpp). Bound (docs/flight-modes.md §3): with
 // the nominal lift coefficient and no drag, the descent speed at t >= T_r is at most
 //   v(t) = g [ (1 - (f0 + f1) / 2) T_r + (1 - f1)(t - T_r) ],
-// drag only lowers it; the lift never leaves [f1, f0] m g before T_stop. What it cannot bound:
+// drag only lowers it; the commanded lift never leaves [f1, f0] m g before T_stop. Rotors that
+// give a fraction e less lift than nominal scale f0 and f1 by (1 - e). What it cannot bound:
 // a lift-coefficient error larger than 1 - f0 may make the vehicle climb or hover instead, and a
 // vehicle higher than the distance the profile covers by T_stop falls with the rotors stopped.
 // Cost: one division and one sqrt; no state.
@@ -45,13 +46,16 @@ RotorCommand<T> descent_rotor_command(const FlightModeConfig<T>& c, T elapsed_s)
   return command;
 }
 
-/// The documented bound on the descent speed [m/s, down] at `elapsed_s` (nominal lift
-/// coefficient, no drag): the integral of g (1 - f) from 0.
+/// The documented bound on the descent speed [m/s, down] at `elapsed_s` (no drag, vertical
+/// thrust): the integral of g (1 - (1 - e) f) from 0, where the rotors give (1 - e) of the lift
+/// the nominal coefficient predicts (e = lift_shortfall, 0 for the nominal vehicle; the paper's
+/// perturbed plant has e = 0.05).
 template <typename T>
-T descent_speed_bound_m_s(const FlightModeConfig<T>& c, T elapsed_s) {
+T descent_speed_bound_m_s(const FlightModeConfig<T>& c, T elapsed_s, T lift_shortfall = T(0)) {
   const T g = c.vehicle.gravity_m_s2;
-  const T f0 = c.descent_lift_start_over_weight;
-  const T f1 = c.descent_lift_end_over_weight;
+  const T k = T(1) - lift_shortfall;
+  const T f0 = k * c.descent_lift_start_over_weight;
+  const T f1 = k * c.descent_lift_end_over_weight;
   const T t = math::clamp(elapsed_s, T(0), c.descent_stop_after_s);
   if (t < c.descent_ramp_s) {
     return g * ((T(1) - f0) * t + (f0 - f1) * t * t / (T(2) * c.descent_ramp_s));

@@ -1,0 +1,69 @@
+// The flight application of one 1 kHz tick: the mode machine decides, the flight controller
+// flies what it decides. The glue a node or an image needs between its HAL and the rotors,
+// in one platform-free place (issue 9: one flight application for the image and fc_node).
+//
+//   tick(inputs): mode machine update -> if closed loop: reset the controller when a flight
+//   starts, then FlightController::tick(state, reference); otherwise the machine's rotor
+//   command (stopped, idle, or the open-loop descent).
+//
+// The authority numbers of the mode machine (tilt, lift limits, vehicle model) are copied
+// from the controller's configuration, so the admission check judges the limits the
+// controller really applies. Large (it owns the controller): allocate it statically or once.
+#pragma once
+
+#include "firmware/app/flight_controller.hpp"
+#include "firmware/app/flight_mode_machine.hpp"
+
+namespace fc::app {
+
+template <typename T>
+class FlightApplication {
+ public:
+  enum class ConfigureResult : std::uint8_t { kOk, kBadController, kBadModes };
+
+  /// `modes`' authority fields are overwritten with the controller's. On failure the
+  /// machine stays unconfigured and refuses to arm (kParametersInvalid).
+  ConfigureResult configure(const FlightControllerConfig<T>& controller, FlightModeConfig<T> modes,
+                            const typename ReferenceTrajectory<T>::Params& reference_shapes) {
+    if (controller_.configure(controller) != FlightController<T>::ConfigureResult::kOk) {
+      return ConfigureResult::kBadController;
+    }
+    modes.vehicle = controller.vehicle;
+    modes.tilt_max_rad = controller.tilt_max_rad;
+    modes.lift_min_over_weight = controller.lift_min_over_weight;
+    modes.lift_max_over_weight = controller.lift_max_over_weight;
+    if (!machine_.configure(modes, reference_shapes)) return ConfigureResult::kBadModes;
+    return ConfigureResult::kOk;
+  }
+
+  struct TickResult {
+    RotorCommand<T> command{};
+    FlightModeOutput<T> mode{};
+  };
+
+  TickResult tick(const FlightModeInputs<T>& in) {
+    TickResult r;
+    r.mode = machine_.update(in);
+    if (r.mode.drive != RotorDrive::kClosedLoop) {
+      r.command = r.mode.rotor_command;
+      return r;
+    }
+    if (r.mode.start_flight) {
+      controller_.reset();
+      ++flights_started_;
+    }
+    r.command = controller_.tick(in.state, r.mode.reference);
+    return r;
+  }
+
+  const FlightModeMachine<T>& machine() const { return machine_; }
+  const FlightController<T>& controller() const { return controller_; }
+  std::uint32_t flights_started() const { return flights_started_; }
+
+ private:
+  FlightController<T> controller_{};
+  FlightModeMachine<T> machine_{};
+  std::uint32_t flights_started_ = 0;
+};
+
+}  // namespace fc::app
