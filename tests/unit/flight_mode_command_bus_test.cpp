@@ -114,9 +114,10 @@ TEST(FlightCommandBus, EachRefusalHasItsReasonAndCount) {
 
 template <typename T>
 class FlightCommandCodes : public ::testing::Test {};
-TYPED_TEST_SUITE_P(FlightCommandCodes);
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(FlightCommandCodes, Scalars);
 
-TYPED_TEST_P(FlightCommandCodes, MetresOnTheFourMillimetreGridAndUnrepresentableTargetsRefused) {
+TYPED_TEST(FlightCommandCodes, MetresOnTheFourMillimetreGridAndUnrepresentableTargetsRefused) {
   using T = TypeParam;
   FlightCommand<T> go = mode_test::go_to(Vec3<T>(T(1.2345), T(-31.99), T(-2.0)));
   FlightCommandMessage m = to_flight_command_message(go, kFlightControllerNodeId);
@@ -138,7 +139,7 @@ TYPED_TEST_P(FlightCommandCodes, MetresOnTheFourMillimetreGridAndUnrepresentable
   }
 }
 
-TYPED_TEST_P(FlightCommandCodes, AFrameArmsTheMachineAndAKillFrameStopsIt) {
+TYPED_TEST(FlightCommandCodes, AFrameArmsTheMachineAndAKillFrameStopsIt) {
   using T = TypeParam;
   mode_test::Harness<T> h;
   FlightCommandReceiver rx(kFlightControllerNodeId, kGroundStationNodeId);
@@ -155,10 +156,6 @@ TYPED_TEST_P(FlightCommandCodes, AFrameArmsTheMachineAndAKillFrameStopsIt) {
   EXPECT_EQ(out.drive, RotorDrive::kStopped);
 }
 
-REGISTER_TYPED_TEST_SUITE_P(FlightCommandCodes, MetresOnTheFourMillimetreGridAndUnrepresentableTargetsRefused,
-                            AFrameArmsTheMachineAndAKillFrameStopsIt);
-using Scalars = ::testing::Types<float, double>;
-INSTANTIATE_TYPED_TEST_SUITE_P(Both, FlightCommandCodes, Scalars);
 
 }  // namespace
 }  // namespace fc::app
