@@ -38,3 +38,17 @@ add_executable(estimation_tests
 )
 target_link_libraries(estimation_tests PRIVATE fc_core sil_plant sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(estimation_tests)
+
+# Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
+# the long-flight reference phase.
+add_executable(flight_mode_tests
+  flight_mode_admission_test.cpp
+  flight_mode_arming_test.cpp
+  flight_mode_command_bus_test.cpp
+  flight_mode_failsafe_test.cpp
+  flight_mode_transition_test.cpp
+  reference_long_flight_test.cpp
+)
+target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+target_include_directories(flight_mode_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(flight_mode_tests)
