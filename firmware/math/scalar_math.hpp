@@ -10,6 +10,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "firmware/math/fixed_point_math.hpp"  // the same functions for fc::Q32
+
 namespace fc::math {
 
 template <typename T>
@@ -101,7 +103,8 @@ inline T wrap_pi(T angle_rad) {
   return angle_rad - kTwoPi * floor((angle_rad + kPi) / kTwoPi);
 }
 
-template <FloatingScalar T>
+// Unconstrained: Q32's consteval constructor rounds the literal at compile time.
+template <typename T>
 inline constexpr T kPi = T(3.14159265358979323846);
 
 }  // namespace fc::math

@@ -27,3 +27,12 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 gtest_discover_tests(core_tests)
+
+# --- Fixed-point scalar (issue 10): the Q31.32 type and its math facade, against exact
+# 128-bit integers and long double (docs/fixed-point.md).
+add_executable(fixed_point_tests
+  fixed_point_arithmetic_test.cpp
+  fixed_point_math_test.cpp
+)
+target_link_libraries(fixed_point_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+gtest_discover_tests(fixed_point_tests)
