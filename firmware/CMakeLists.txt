@@ -7,6 +7,7 @@ target_include_directories(fc_interfaces INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/.
 # dynamic Eigen allocation an assertion failure.
 add_library(fc_core STATIC
   core_instantiations.cpp
+  core_instantiations_fixed.cpp
 )
 target_include_directories(fc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fc_core PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)

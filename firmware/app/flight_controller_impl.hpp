@@ -166,8 +166,8 @@ Vec3<T> FlightController<T>::position_disturbance_accel() const {
 template <typename T>
 void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T>& state,
                                         const PositionReference<T>& ref) {
-  if (!detail::plausible_state(state) || !ref.position_m.allFinite() || !ref.velocity_m_s.allFinite() ||
-      !ref.accel_m_s2.allFinite() || !math::is_finite(ref.yaw_rad)) {
+  if (!detail::plausible_state(state) || !math::all_finite(ref.position_m) || !math::all_finite(ref.velocity_m_s) ||
+      !math::all_finite(ref.accel_m_s2) || !math::is_finite(ref.yaw_rad)) {
     ++status_.rejected_position_samples;
     return;
   }
@@ -334,7 +334,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
     } else {
       hosm_.update(error, hosm_known_accel_, dt);
     }
-    if (!hosm_.error_rate_estimate_rad_s().allFinite() || !hosm_.lumped_disturbance_rad_s2().allFinite()) {
+    if (!math::all_finite(hosm_.error_rate_estimate_rad_s()) || !math::all_finite(hosm_.lumped_disturbance_rad_s2())) {
       // An observer whose own state is no longer finite starts again from this tick.
       ++status_.observer_resets;
       hosm_.initialize(error, gyro_error_rate);

@@ -71,7 +71,7 @@ class RotorMixer {
   }
 
   MixerOutput<T> mix(T lift_N, Vec3<T> torque_N_m) {
-    if (!math::is_finite(lift_N) || !torque_N_m.allFinite()) {
+    if (!math::is_finite(lift_N) || !math::all_finite(torque_N_m)) {
       ++rejected_input_count_;
       if (has_last_) return last_;
       lift_N = T(0);

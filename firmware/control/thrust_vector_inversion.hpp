@@ -56,7 +56,7 @@ class ThrustVectorInversion {
 
   ThrustVectorCommand<T> invert(const Vec3<T>& requested_accel_m_s2, T yaw_rad) {
     Vec3<T> a = requested_accel_m_s2;
-    if (!a.allFinite() || !math::is_finite(yaw_rad)) {
+    if (!math::all_finite(a) || !math::is_finite(yaw_rad)) {
       ++rejected_input_count_;
       a.setZero();
       if (!math::is_finite(yaw_rad)) yaw_rad = T(0);

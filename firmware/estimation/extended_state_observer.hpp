@@ -68,7 +68,7 @@ class ExtendedStateObserver {
   }
 
   void update(const PositionObserverInput<T>& in, T dt_s) {
-    if (!initialized_ && in.known_acceleration_m_s2.allFinite() && in.velocity_error_m_s.allFinite()) {
+    if (!initialized_ && math::all_finite(in.known_acceleration_m_s2) && math::all_finite(in.velocity_error_m_s)) {
       initialize(in.velocity_error_m_s);
     }
     const typename ObserverSampleGate<T>::Decision decision = gate_.judge(in, dt_s);

@@ -31,7 +31,7 @@ class FilteredDifferentiator {
   }
 
   const Vec3<T>& update(const Vec3<T>& x, T dt_s) {
-    if (!x.allFinite() || !(dt_s > T(0))) {
+    if (!math::all_finite(x) || !(dt_s > T(0))) {
       ++rejected_input_count_;
       return derivative_;
     }

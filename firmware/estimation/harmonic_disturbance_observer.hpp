@@ -120,7 +120,7 @@ class HarmonicDisturbanceObserver {
   /// Propagates the observer by dt_s. Call after the control law has used the current
   /// estimate, with the input that was actually applied over the coming interval.
   void update(const PositionObserverInput<T>& in, T dt_s) {
-    if (!initialized_ && in.known_acceleration_m_s2.allFinite() && in.velocity_error_m_s.allFinite()) {
+    if (!initialized_ && math::all_finite(in.known_acceleration_m_s2) && math::all_finite(in.velocity_error_m_s)) {
       initialize(in.velocity_error_m_s);
     }
     const typename ObserverSampleGate<T>::Decision decision = gate_.judge(in, dt_s);

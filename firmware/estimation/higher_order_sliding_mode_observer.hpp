@@ -86,7 +86,7 @@ class HigherOrderSlidingModeObserver {
   /// the known part of e_ddot that the applied (post-saturation) torque produced over
   /// the interval that just ended.
   void update(const Vec3<T>& error_rad, const Vec3<T>& known_accel_rad_s2, T dt_s) {
-    if (!error_rad.allFinite() || !known_accel_rad_s2.allFinite() || !(dt_s > T(0))) {
+    if (!math::all_finite(error_rad) || !math::all_finite(known_accel_rad_s2) || !(dt_s > T(0))) {
       ++rejected_input_count_;
       return;
     }

@@ -69,7 +69,7 @@ class ObserverSampleGate {
 
   Decision judge(const PositionObserverInput<T>& in, T dt_s) {
     if (!math::is_finite(dt_s) || !(dt_s > T(0))) return reject();
-    if (!in.known_acceleration_m_s2.allFinite() || !in.velocity_error_m_s.allFinite()) {
+    if (!math::all_finite(in.known_acceleration_m_s2) || !math::all_finite(in.velocity_error_m_s)) {
       carried_time_s_ += dt_s;
       return reject();
     }

@@ -114,7 +114,7 @@ class ReferenceTrajectory {
   static ConfigureResult check(const Params& params) {
     if (reference_kind_name(params.kind) == "unknown") return ConfigureResult::kUnknownKind;
     if (params.kind == ReferenceKind::kPaperHelix) return ConfigureResult::kOk;
-    if (!params.start_position_m.allFinite() || !math::is_finite(params.start_yaw_rad)) {
+    if (!math::all_finite(params.start_position_m) || !math::is_finite(params.start_yaw_rad)) {
       return ConfigureResult::kNonFiniteStart;
     }
     const bool ramped = params.kind == ReferenceKind::kHelix || params.kind == ReferenceKind::kLemniscate;

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross()
 
+#include "firmware/math/fixed_point_eigen.hpp"  // NumTraits for fc::Q32
+
 namespace fc {
 
 template <typename T>
@@ -16,4 +18,19 @@ using Mat3 = Eigen::Matrix<T, 3, 3>;
 template <typename T>
 using Mat4 = Eigen::Matrix<T, 4, 4>;
 
+namespace math {
+
+/// True if no element is NaN or infinite (for fc::Q32: none sits on a saturation rail).
+/// Eigen's allFinite() tests x - x == 0, which a saturated fixed value passes, so the
+/// core asks through this facade; for float and double it is allFinite() itself.
+template <typename Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& v) {
+  if constexpr (kIsFixed<typename Derived::Scalar>) {
+    return v.derived().array().isFinite().all();
+  } else {
+    return v.allFinite();
+  }
+}
+
+}  // namespace math
 }  // namespace fc

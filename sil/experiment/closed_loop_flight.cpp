@@ -12,6 +12,7 @@
 #include "firmware/protocol/vehicle_state_fd.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "sil/experiment/flight_log.hpp"
+#include "sil/experiment/host_scalar.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
 #include "sil/plant/vehicle_simulation.hpp"
 
@@ -25,9 +26,9 @@ fc::FlightControllerConfig<T> controller_config(const FlightSpec& spec) {
   fc::FlightControllerConfig<T> c = spec.profile == ControllerProfile::kFlight ? fc::FlightControllerConfig<T>::flight()
                                                                                : fc::FlightControllerConfig<T>::paper();
   c.position_law = spec.controller;
-  c.set_decay_rates({static_cast<T>(spec.decay_rates_1_s[0]), static_cast<T>(spec.decay_rates_1_s[1]),
-                     static_cast<T>(spec.decay_rates_1_s[2])});
-  c.tilt_max_rad = static_cast<T>(spec.tilt_limit_deg * std::numbers::pi / 180.0);
+  c.set_decay_rates({from_host_double<T>(spec.decay_rates_1_s[0]), from_host_double<T>(spec.decay_rates_1_s[1]),
+                     from_host_double<T>(spec.decay_rates_1_s[2])});
+  c.tilt_max_rad = from_host_double<T>(spec.tilt_limit_deg * std::numbers::pi / 180.0);
   return c;
 }
 
@@ -72,6 +73,7 @@ class CanCodecLink {
 template <typename T>
 RunSummary fly_as(const FlightSpec& spec) {
   const auto wall_start = std::chrono::steady_clock::now();
+  if constexpr (fc::math::kIsFixed<T>) fc::math::reset_fixed_overflow_count();
   // The controller is large (fixed-size state only); keep it off the stack.
   auto controller = std::make_unique<fc::FlightController<T>>();
   if (controller->configure(controller_config<T>(spec)) != fc::FlightController<T>::ConfigureResult::kOk) {
@@ -89,8 +91,8 @@ RunSummary fly_as(const FlightSpec& spec) {
   {
     typename fc::ReferenceTrajectory<T>::Params p{};
     p.kind = spec.reference;
-    p.start_position_m = fc::Vec3<T>(static_cast<T>(start.position_m[0]), static_cast<T>(start.position_m[1]),
-                                     static_cast<T>(start.position_m[2]));
+    p.start_position_m = fc::Vec3<T>(from_host_double<T>(start.position_m[0]), from_host_double<T>(start.position_m[1]),
+                                     from_host_double<T>(start.position_m[2]));
     fc::ReferenceTrajectory<double>::Params q{};
     q.kind = spec.reference;
     q.start_position_m = fc::Vec3<double>(start.position_m[0], start.position_m[1], start.position_m[2]);
@@ -106,21 +108,37 @@ RunSummary fly_as(const FlightSpec& spec) {
   RunMetrics metrics(envelope, kWindowStart_s, kWindowEnd_s, spec.duration_s - kFinalWindowLength_s,
                      spec.duration_s, spec.tilt_limit_deg);
   FlightLog log(spec.csv_path, spec.log_every_ticks);
-  CanCodecLink<T> codec(spec.classic_state_codec);
+  // The CAN codecs exist for the float and double receivers only (the fixed-point build
+  // is not on the bus yet).
+  using CodecScalar = std::conditional_t<fc::math::kIsFixed<T>, float, T>;
+  CanCodecLink<CodecScalar> codec(spec.classic_state_codec);
+  if (fc::math::kIsFixed<T> && spec.through_can_codec) {
+    std::fprintf(stderr, "the CAN codec twin has no fixed-point receiver\n");
+    RunSummary failed;
+    failed.finite = false;
+    return failed;
+  }
 
   const auto ticks = static_cast<std::uint64_t>(std::llround(spec.duration_s / kTick_s));
   for (std::uint64_t k = 0; k <= ticks; ++k) {
     const double t_s = static_cast<double>(k) * kTick_s;
     const fc::VehicleState<double> truth = vehicle.truth();
     const fc::VehicleState<double> sensed = vehicle.measure();
-    const fc::VehicleState<T> measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
-    const fc::RotorCommand<T> command = controller->tick(measured, reference_for_controller.sample(static_cast<T>(t_s)));
+    fc::VehicleState<T> measured;
+    if constexpr (fc::math::kIsFixed<T>) {
+      measured = cast_state_from_host<T>(sensed);
+    } else {
+      measured = spec.through_can_codec ? codec.state(sensed, k) : cast_state_from_host<T>(sensed);
+    }
+    const fc::RotorCommand<T> command =
+        controller->tick(measured, reference_for_controller.sample(from_host_double<T>(t_s)));
 
     fc::RotorCommand<double> applied;
-    if (spec.through_can_codec) {
-      applied = codec.command(command, k);
-    } else {
-      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = command.rotor_speed_rad_s[i];
+    if constexpr (!fc::math::kIsFixed<T>) {
+      if (spec.through_can_codec) applied = codec.command(command, k);
+    }
+    if (!spec.through_can_codec) {
+      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = to_host_double(command.rotor_speed_rad_s[i]);
     }
     std::array<double, 4> speeds{};
     for (std::size_t i = 0; i < 4; ++i) speeds[i] = applied.rotor_speed_rad_s[i];
@@ -137,6 +155,7 @@ RunSummary fly_as(const FlightSpec& spec) {
   summary.limit_counts = {status.tilt_limited_count, status.thrust_limited_count, status.envelope_clamp_count,
                           status.mixer_saturation_count};
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if constexpr (fc::math::kIsFixed<T>) summary.fixed_overflow_count = fc::math::fixed_overflow_count();
   return summary;
 }
 
@@ -149,7 +168,12 @@ EnvelopeSpec envelope_of(const FlightSpec& spec) {
 }
 
 RunSummary fly(const FlightSpec& spec) {
-  return spec.precision == Precision::kDouble ? fly_as<double>(spec) : fly_as<float>(spec);
+  switch (spec.precision) {
+    case Precision::kDouble: return fly_as<double>(spec);
+    case Precision::kFixed: return fly_as<fc::Q32>(spec);
+    case Precision::kFloat: break;
+  }
+  return fly_as<float>(spec);
 }
 
 }  // namespace sil

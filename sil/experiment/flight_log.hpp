@@ -10,6 +10,7 @@
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/guidance/position_reference.hpp"
 #include "firmware/interfaces/vehicle_io.hpp"
+#include "sil/experiment/host_scalar.hpp"
 #include "sil/experiment/run_metrics.hpp"
 
 namespace sil {
@@ -41,10 +42,10 @@ class FlightLog {
       row.error_m[i] = truth.position_m[i] - ref.position_m[j];
       row.rho_m[i] = envelope.rho_m(i, t_s);
       row.euler_rad[i] = truth.euler_rad[i];
-      row.euler_ref_rad[i] = static_cast<double>(status.attitude_command_rad[j]);
+      row.euler_ref_rad[i] = to_host_double(status.attitude_command_rad[j]);
       row.body_rate_rad_s[i] = truth.body_rate_rad_s[i];
       row.disturbance_true_N[i] = disturbance_true_N[i];
-      row.disturbance_est_N[i] = static_cast<double>(status.disturbance_force_estimate_N[j]);
+      row.disturbance_est_N[i] = to_host_double(status.disturbance_force_estimate_N[j]);
     }
     row.rotor_speed_rad_s = rotor_speed_rad_s;
     write(row);

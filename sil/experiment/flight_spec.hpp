@@ -12,13 +12,15 @@
 
 namespace sil {
 
-enum class Precision { kDouble, kFloat };
+enum class Precision { kDouble, kFloat, kFixed };  ///< kFixed: Q31.32 (docs/fixed-point.md)
 enum class EnvelopeChoice { kPaper, kFeasible };
 /// Which configuration of the four laws flies: the paper's, or the flight configuration
 /// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 21).
 enum class ControllerProfile { kPaper, kFlight };
 
-inline const char* precision_name(Precision p) { return p == Precision::kDouble ? "double" : "float"; }
+inline const char* precision_name(Precision p) {
+  return p == Precision::kDouble ? "double" : (p == Precision::kFloat ? "float" : "fixed");
+}
 inline const char* envelope_name(EnvelopeChoice e) { return e == EnvelopeChoice::kPaper ? "paper" : "feasible"; }
 inline const char* profile_name(ControllerProfile p) { return p == ControllerProfile::kPaper ? "paper" : "flight"; }
 

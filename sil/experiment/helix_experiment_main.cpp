@@ -35,7 +35,7 @@ struct Options {
 void usage() {
   std::puts(
       "usage: helix_experiment [--out DIR] [--controllers bndic,ndic-eso,ndic-hdo,ppc-ndic-hdo]\n"
-      "                        [--precisions double,float] [--envelopes paper,feasible]\n"
+      "                        [--precisions double,float,fixed] [--envelopes paper,feasible]\n"
       "                        [--feasible-h HX,HY,HZ] [--tilt-limit-deg DEG] [--duration S]\n"
       "                        [--log-every TICKS (0 = no CSV)] [--torque-reading torque|angular-acceleration]\n"
       "                        [--through-can-codec]  (state and commands through the SIL's CAN encoders/decoders)\n"
@@ -86,8 +86,9 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--precisions") {
       o.precisions.clear();
       for (const std::string& p : split(v)) {
-        if (p != "double" && p != "float") return false;
-        o.precisions.push_back(p == "double" ? sil::Precision::kDouble : sil::Precision::kFloat);
+        if (p != "double" && p != "float" && p != "fixed") return false;
+        o.precisions.push_back(p == "double" ? sil::Precision::kDouble
+                                             : (p == "float" ? sil::Precision::kFloat : sil::Precision::kFixed));
       }
     } else if (a == "--envelopes") {
       o.envelopes.clear();

@@ -52,6 +52,9 @@ struct RunSummary {
   double rotor_speed_max_rad_s = 0.0;
   double wall_time_s = 0.0;
   double final_time_s = 0.0;
+  /// Saturations of the fixed-point scalar during the run (fc::math::fixed_overflow_count);
+  /// absent for float and double runs.
+  std::optional<std::uint32_t> fixed_overflow_count;
 };
 
 class RunMetrics {

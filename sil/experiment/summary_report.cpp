@@ -116,6 +116,7 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
                  "\"mixer_saturated\": %u},\n   \"scenario\": ",
                  s.limit_counts.tilt_limited, s.limit_counts.lift_limited, s.limit_counts.envelope_clamped,
                  s.limit_counts.mixer_saturated);
+    if (s.fixed_overflow_count) std::fprintf(f, "   \"fixed_overflow_count\": %u,\n", *s.fixed_overflow_count);
     write_scenario_json(f, r.spec);
     std::fprintf(f, "}%s\n", n + 1 < runs.size() ? "," : "");
   }
@@ -163,6 +164,12 @@ void print_table(const std::vector<RunRecord>& runs) {
                 s.finite ? "yes" : "NO", s.tumbled ? " TUMBLED" : "");
   }
   std::printf("\n'in'/'OUT': every axis inside/outside the +-10 mm band between 18 s and 22 s.\n");
+  for (const auto& r : runs) {
+    if (!r.summary.fixed_overflow_count) continue;
+    std::printf("fixed-point saturations (overflow counter), %s %s: %u\n",
+                std::string(fc::position_law_name(r.spec.controller)).c_str(), envelope_name(r.spec.envelope),
+                *r.summary.fixed_overflow_count);
+  }
 }
 
 }  // namespace sil

@@ -32,6 +32,7 @@ gtest_discover_tests(core_tests)
 # 128-bit integers and long double (docs/fixed-point.md).
 add_executable(fixed_point_tests
   fixed_point_arithmetic_test.cpp
+  fixed_point_eigen_test.cpp
   fixed_point_math_test.cpp
 )
 target_link_libraries(fixed_point_tests PRIVATE fc_core GTest::gtest_main fc_warnings)

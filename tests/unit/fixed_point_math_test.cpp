@@ -26,6 +26,12 @@ __extension__ typedef __int128 I128;  // the host-only exact reference (GCC, Cla
 
 constexpr long double kLsb = 1.0L / 4294967296.0L;  // 2^-32
 constexpr std::int64_t kOne = std::int64_t{1} << 32;
+// The sanitizer build (no NDEBUG) is ~20x slower: it runs every tenth sample and all edges.
+#ifdef NDEBUG
+constexpr int kThinning = 1;
+#else
+constexpr int kThinning = 10;
+#endif
 
 Q32 raw(std::int64_t r) { return Q32::from_raw(r); }
 long double ld(Q32 x) { return to_long_double(x); }
@@ -36,8 +42,11 @@ long double ld(Q32 x) { return to_long_double(x); }
 std::vector<std::int64_t> samples(std::int64_t lo, std::int64_t hi, int n, const std::vector<std::int64_t>& edges,
                                   int edge, int random_n, std::uint64_t seed) {
   std::vector<std::int64_t> v;
-  const long double step = (static_cast<long double>(hi) - static_cast<long double>(lo)) / n;
-  for (int i = 0; i <= n; ++i) v.push_back(lo + static_cast<std::int64_t>(step * i));
+  n /= kThinning;
+  random_n /= kThinning;
+  edge = edge / kThinning > 1000 ? edge / kThinning : (edge < 1000 ? edge : 1000);
+  const long double step = (static_cast<long double>(hi) - static_cast<long double>(lo)) / (n > 0 ? n : 1);
+  for (int i = 0; i <= n && n > 0; ++i) v.push_back(lo + static_cast<std::int64_t>(step * i));
   for (std::int64_t e : edges) {
     for (int d = -edge; d <= edge; ++d) {
       const std::int64_t s = e + d;
