@@ -122,9 +122,8 @@ class HigherOrderSlidingModeObserver {
 
   void implicit_step(int j, T e, T known, T dt) {
     const T dt2 = dt * dt;
-    const T dt3 = dt2 * dt;
     const T a = z1_[j] + dt * z2_[j] + dt2 * (known + z3_[j]) - e;
-    const T threshold = dt3 * k3_[j];
+    const T threshold = math::cube_times(dt, k3_[j]);  // dt^3 k3
     T phi1 = T(0);  // |s|^(2/3) sign(s) at the new step
     T phi2 = T(0);  // |s|^(1/3) sign(s)
     T sgn = a / threshold;  // the selection of Sgn(0) inside the sliding set

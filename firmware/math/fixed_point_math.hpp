@@ -347,6 +347,11 @@ constexpr Q32 signed_pow_two_thirds(Q32 x) {
   const std::int64_t y_q60 = d::mul_shift(c.m_q60, c.z_q62, 62);  // m^2/3 in [1, 4)
   return d::round_to_q32(x.is_negative() ? -y_q60 : y_q60, 28 - 2 * c.k);
 }
+/// x^3 k as x (x (x k)): for x = dt = 1e-3 s, dt^3 alone would be 4 LSB (a 7 % error
+/// in the HOSM's threshold dt^3 k3, docs/fixed-point.md "Precision"), while each partial
+/// product here keeps k's relative precision down to the last multiply.
+constexpr Q32 cube_times(Q32 x, Q32 k) { return x * (x * (x * k)); }
+
 constexpr Q32 signed_pow_half(Q32 x) {
   const Q32 root = sqrt(abs(x));
   return x.is_negative() ? -root : root;

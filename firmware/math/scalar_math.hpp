@@ -89,6 +89,16 @@ inline T signed_pow_two_thirds(T x) {
   return sign(x) * c * c;
 }
 
+/// x^3 k, evaluated as ((x x) x) k: the HOSM's sliding-set threshold dt^3 k3. Q32 has
+/// its own overload (fixed_point_math.hpp) that multiplies k in first, because dt^3 =
+/// 1e-9 alone is 4 LSB of Q31.32.
+template <FloatingScalar T>
+constexpr T cube_times(T x, T k) {
+  const T x2 = x * x;
+  const T x3 = x2 * x;
+  return x3 * k;
+}
+
 /// atanh(x) = 0.5 ln((1 + x) / (1 - x)) for |x| < 1: the PPC transform of Eq. (24).
 template <FloatingScalar T>
 inline T atanh(T x) {
