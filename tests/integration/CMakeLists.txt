@@ -14,3 +14,8 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   target_link_libraries(no_heap_test PRIVATE fc_core sil_plant GTest::gtest fc_warnings)
   gtest_discover_tests(no_heap_test)
 endif()
+
+# --- Fixed-point scalar (issue 10): the core in Q31.32 flying the helix in process.
+add_executable(fixed_point_flight_tests fixed_point_flight_test.cpp)
+target_link_libraries(fixed_point_flight_tests PRIVATE sil_experiment GTest::gtest_main fc_warnings)
+gtest_discover_tests(fixed_point_flight_tests)
