@@ -7,12 +7,17 @@ target_include_directories(fc_interfaces INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/.
 # dynamic Eigen allocation an assertion failure.
 add_library(fc_core STATIC
   core_instantiations.cpp
-  core_instantiations_fixed.cpp
 )
 target_include_directories(fc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fc_core PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)
 target_compile_definitions(fc_core PUBLIC EIGEN_NO_MALLOC)
 target_compile_options(fc_core PRIVATE -fno-exceptions -fno-rtti)
+
+if(NOT CMAKE_CROSSCOMPILING)
+  # The Q31.32 fixed-point core (docs/fixed-point.md): host only until the FPU-less target
+  # image of issue 10 exists, so the STM32F405 build and its budgets are untouched.
+  target_sources(fc_core PRIVATE core_instantiations_fixed.cpp)
+endif()
 
 # The CAN protocol (DroneCAN framing, RawCommand, the vehicle-state message).
 add_subdirectory(protocol)

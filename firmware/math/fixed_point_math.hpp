@@ -82,7 +82,8 @@ constexpr std::int64_t kLn2Q56 = (kLn2Q62 + 32) >> 6;  // rounded; a positive va
 constexpr std::int64_t kLn2HiQ58 = 0x2C5C85FDF473DE6;  // floor(ln 2 2^58)
 constexpr std::int64_t kLn2LoQ70 = 2802;                // round(ln 2 2^70) - kLn2HiQ58 2^12
 
-/// round(2^62 / n!) and round(2^62 / n): Taylor coefficients from integers alone.
+/// round(2^62 / n!) and round(2^62 / n): Taylor coefficients from integers alone,
+/// evaluated at compile time into the tables below (no division at run time).
 constexpr std::int64_t inv_factorial_q62(int n) {
   std::uint64_t f = 1;
   for (int i = 2; i <= n; ++i) f *= static_cast<std::uint64_t>(i);
@@ -92,6 +93,22 @@ constexpr std::int64_t inv_q62(int n) {
   const auto d = static_cast<std::uint64_t>(n);
   return static_cast<std::int64_t>(((std::uint64_t{1} << 62) + d / 2U) / d);
 }
+template <std::size_t N>
+constexpr std::array<std::int64_t, N> inv_factorial_table() {
+  std::array<std::int64_t, N> t{};
+  for (std::size_t n = 0; n < N; ++n) t[n] = inv_factorial_q62(static_cast<int>(n));
+  return t;
+}
+template <std::size_t N>
+constexpr std::array<std::int64_t, N> inv_odd_table() {
+  std::array<std::int64_t, N> t{};
+  for (std::size_t k = 0; k < N; ++k) t[k] = inv_q62(2 * static_cast<int>(k) + 1);
+  return t;
+}
+inline constexpr std::array<std::int64_t, 17> kInvFactorialQ62 = inv_factorial_table<17>();  // 1/n!, n = 0..16
+inline constexpr std::array<std::int64_t, 11> kInvOddQ62 = inv_odd_table<11>();              // 1/(2k+1), k = 0..10
+inline constexpr std::int64_t kInvThreeQ62 = inv_q62(3);
+constexpr std::int64_t inv_fact(int n) { return kInvFactorialQ62[static_cast<std::size_t>(n)]; }
 
 /// Phase of x in turns, Q0.64: frac(x / (2 pi)) 2^64, wrapping for negative x.
 constexpr std::uint64_t phase_turns_q64(Q32 x) {
@@ -109,10 +126,10 @@ struct SinCosQ62 {
 /// theta^2; truncation below 5e-17.
 constexpr SinCosQ62 sincos_octant(std::int64_t theta_q62) {
   const std::int64_t z = mul_shift(theta_q62, theta_q62, 62);
-  std::int64_t s = inv_factorial_q62(15);
-  for (int k = 6; k >= 0; --k) s = inv_factorial_q62(2 * k + 1) - mul_shift(z, s, 62);
-  std::int64_t c = inv_factorial_q62(16);
-  for (int k = 7; k >= 0; --k) c = inv_factorial_q62(2 * k) - mul_shift(z, c, 62);
+  std::int64_t s = inv_fact(15);
+  for (int k = 6; k >= 0; --k) s = inv_fact(2 * k + 1) - mul_shift(z, s, 62);
+  std::int64_t c = inv_fact(16);
+  for (int k = 7; k >= 0; --k) c = inv_fact(2 * k) - mul_shift(z, c, 62);
   return SinCosQ62{mul_shift(theta_q62, s, 62), c};
 }
 
@@ -198,7 +215,7 @@ constexpr std::int64_t inv_cbrt_q62(std::int64_t m_q60) {
   for (int i = 0; i < 5; ++i) {
     const std::int64_t z3 = mul_shift(mul_shift(z, z, 62), z, 62);
     const std::int64_t residual = kOneQ62 - mul_shift(m_q60, z3, 60);
-    z += mul_shift(mul_shift(z, residual, 62), inv_q62(3), 62);
+    z += mul_shift(mul_shift(z, residual, 62), kInvThreeQ62, 62);
   }
   return z;
 }
@@ -234,8 +251,8 @@ constexpr std::int64_t ln_q56(std::uint64_t n) {
   const std::uint64_t den = m + static_cast<std::uint64_t>(kOneQ62);
   const std::int64_t s = with_sign(div_shift(mag(num), 62, den), num < 0);
   const std::int64_t z = mul_shift(s, s, 62);
-  std::int64_t acc = inv_q62(21);
-  for (int k = 9; k >= 0; --k) acc = inv_q62(2 * k + 1) + mul_shift(z, acc, 62);
+  std::int64_t acc = kInvOddQ62[10];
+  for (int k = 9; k >= 0; --k) acc = kInvOddQ62[static_cast<std::size_t>(k)] + mul_shift(z, acc, 62);
   const std::int64_t ln_m_q62 = mul_shift(2 * s, acc, 62);
   return std::int64_t{b} * kLn2Q56 + mul_shift(ln_m_q62, 1, 6);
 }
@@ -382,8 +399,8 @@ constexpr Q32 exp(Q32 x) {
   const std::int64_t k = d::mul_shift(x.raw(), d::kInvLn2Q62, 94);  // round(x / ln 2)
   const std::int64_t r_q58 = x.raw() * (std::int64_t{1} << 26) - k * d::kLn2HiQ58;  // exact
   const std::int64_t r = r_q58 * 16 - d::mul_shift(k, d::kLn2LoQ70, 8);  // Q1.62, |r| <= ln2 / 2 + 2^-62
-  std::int64_t e = d::inv_factorial_q62(15);
-  for (int n = 14; n >= 0; --n) e = d::inv_factorial_q62(n) + d::mul_shift(r, e, 62);
+  std::int64_t e = d::inv_fact(15);
+  for (int n = 14; n >= 0; --n) e = d::inv_fact(n) + d::mul_shift(r, e, 62);
   const int shift = 30 - static_cast<int>(k);  // result 2^32 = e^r 2^62 2^(k - 30)
   if (shift <= 0) {
     const wide::U128 big = wide::shift_left(wide::U128{0, static_cast<std::uint64_t>(e)}, -shift);
