@@ -318,5 +318,22 @@ TEST_F(FixedMath, FmaRoundsOnce) {
   EXPECT_EQ(fma(raw(3), Q32(0.5), Q32{}), raw(2));      // one tie, away from zero
 }
 
+TEST_F(FixedMath, CubeTimesKeepsTheRelativePrecisionOfTheHosmThreshold) {
+  // dt^3 k3 at dt = 1 ms and k3 = 660 (1.1 L_A, the HOSM's third gain): 6.6e-7.
+  const Q32 dt = Q32(0.001);
+  const Q32 k3 = Q32(660);
+  const long double exact = std::pow(ld(dt), 3.0L) * ld(k3);
+  const long double naive = ld((dt * dt * dt) * k3);  // dt^3 = 4.29 LSB rounds to 4
+  const long double ordered = ld(cube_times(dt, k3));
+  EXPECT_GT(std::fabs(naive - exact) / exact, 0.05);
+  EXPECT_LE(std::fabs(ordered - exact), 2 * kLsb);
+  // The floating-point overload is the observer's former expression, operation for operation.
+  const double x = 0.001;
+  const double k = 660.25;
+  const double x2 = x * x;
+  const double x3 = x2 * x;
+  EXPECT_EQ(cube_times(x, k), x3 * k);
+}
+
 }  // namespace
 }  // namespace fc::math
