@@ -10,6 +10,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "firmware/math/fixed_point_math.hpp"  // the same functions for fc::Q32
+
 namespace fc::math {
 
 template <typename T>
@@ -87,6 +89,16 @@ inline T signed_pow_two_thirds(T x) {
   return sign(x) * c * c;
 }
 
+/// x^3 k, evaluated as ((x x) x) k: the HOSM's sliding-set threshold dt^3 k3. Q32 has
+/// its own overload (fixed_point_math.hpp) that multiplies k in first, because dt^3 =
+/// 1e-9 alone is 4 LSB of Q31.32.
+template <FloatingScalar T>
+constexpr T cube_times(T x, T k) {
+  const T x2 = x * x;
+  const T x3 = x2 * x;
+  return x3 * k;
+}
+
 /// atanh(x) = 0.5 ln((1 + x) / (1 - x)) for |x| < 1: the PPC transform of Eq. (24).
 template <FloatingScalar T>
 inline T atanh(T x) {
@@ -101,7 +113,8 @@ inline T wrap_pi(T angle_rad) {
   return angle_rad - kTwoPi * floor((angle_rad + kPi) / kTwoPi);
 }
 
-template <FloatingScalar T>
+// Unconstrained: Q32's consteval constructor rounds the literal at compile time.
+template <typename T>
 inline constexpr T kPi = T(3.14159265358979323846);
 
 }  // namespace fc::math

@@ -14,6 +14,7 @@
 #include "firmware/protocol/vehicle_state_fd.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "sil/experiment/flight_log.hpp"
+#include "sil/experiment/host_scalar.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
 #include "sil/plant/vehicle_simulation.hpp"
 
@@ -27,9 +28,9 @@ fc::FlightControllerConfig<T> controller_config(const FlightSpec& spec) {
   fc::FlightControllerConfig<T> c = spec.profile == ControllerProfile::kFlight ? fc::FlightControllerConfig<T>::flight()
                                                                                : fc::FlightControllerConfig<T>::paper();
   c.position_law = spec.controller;
-  c.set_decay_rates({static_cast<T>(spec.decay_rates_1_s[0]), static_cast<T>(spec.decay_rates_1_s[1]),
-                     static_cast<T>(spec.decay_rates_1_s[2])});
-  c.tilt_max_rad = static_cast<T>(spec.tilt_limit_deg * std::numbers::pi / 180.0);
+  c.set_decay_rates({from_host_double<T>(spec.decay_rates_1_s[0]), from_host_double<T>(spec.decay_rates_1_s[1]),
+                     from_host_double<T>(spec.decay_rates_1_s[2])});
+  c.tilt_max_rad = from_host_double<T>(spec.tilt_limit_deg * std::numbers::pi / 180.0);
   return c;
 }
 
@@ -163,6 +164,7 @@ class EstimatorInLoop {
 template <typename T>
 RunSummary fly_as(const FlightSpec& spec) {
   const auto wall_start = std::chrono::steady_clock::now();
+  if constexpr (fc::math::kIsFixed<T>) fc::math::reset_fixed_overflow_count();
   // The controller is large (fixed-size state only); keep it off the stack.
   auto controller = std::make_unique<fc::FlightController<T>>();
   if (controller->configure(controller_config<T>(spec)) != fc::FlightController<T>::ConfigureResult::kOk) {
@@ -180,8 +182,8 @@ RunSummary fly_as(const FlightSpec& spec) {
   {
     typename fc::ReferenceTrajectory<T>::Params p{};
     p.kind = spec.reference;
-    p.start_position_m = fc::Vec3<T>(static_cast<T>(start.position_m[0]), static_cast<T>(start.position_m[1]),
-                                     static_cast<T>(start.position_m[2]));
+    p.start_position_m = fc::Vec3<T>(from_host_double<T>(start.position_m[0]), from_host_double<T>(start.position_m[1]),
+                                     from_host_double<T>(start.position_m[2]));
     fc::ReferenceTrajectory<double>::Params q{};
     q.kind = spec.reference;
     q.start_position_m = fc::Vec3<double>(start.position_m[0], start.position_m[1], start.position_m[2]);
@@ -197,9 +199,18 @@ RunSummary fly_as(const FlightSpec& spec) {
   RunMetrics metrics(envelope, kWindowStart_s, kWindowEnd_s, spec.duration_s - kFinalWindowLength_s,
                      spec.duration_s, spec.tilt_limit_deg);
   FlightLog log(spec.csv_path, spec.log_every_ticks);
-  CanCodecLink<T> codec(spec.classic_state_codec);
+  // The CAN codecs and the estimator exist for float and double only (the fixed-point
+  // build is not on the bus and does not estimate yet).
+  using HostScalar = std::conditional_t<fc::math::kIsFixed<T>, float, T>;
+  CanCodecLink<HostScalar> codec(spec.classic_state_codec);
   const bool on_estimate = spec.state_source == StateSource::kEstimator;
-  auto estimator = std::make_unique<EstimatorInLoop<T>>();
+  auto estimator = std::make_unique<EstimatorInLoop<HostScalar>>();
+  if (fc::math::kIsFixed<T> && (spec.through_can_codec || on_estimate)) {
+    std::fprintf(stderr, "the fixed-point build has no CAN receiver and no estimator yet\n");
+    RunSummary failed;
+    failed.finite = false;
+    return failed;
+  }
   if (on_estimate && !estimator->configure(spec)) {
     std::fprintf(stderr, "estimator rejected its configuration\n");
     RunSummary failed;
@@ -212,19 +223,23 @@ RunSummary fly_as(const FlightSpec& spec) {
     const double t_s = static_cast<double>(k) * kTick_s;
     const fc::VehicleState<double> truth = vehicle.truth();
     fc::VehicleState<T> measured;
-    if (on_estimate) {
+    if constexpr (fc::math::kIsFixed<T>) {
+      measured = cast_state_from_host<T>(vehicle.measure());
+    } else if (on_estimate) {
       measured = estimator->state(vehicle);
     } else {
       const fc::VehicleState<double> sensed = vehicle.measure();
-      measured = spec.through_can_codec ? codec.state(sensed, k) : fc::cast_state<T>(sensed);
+      measured = spec.through_can_codec ? codec.state(sensed, k) : cast_state_from_host<T>(sensed);
     }
-    const fc::RotorCommand<T> command = controller->tick(measured, reference_for_controller.sample(static_cast<T>(t_s)));
+    const fc::RotorCommand<T> command =
+        controller->tick(measured, reference_for_controller.sample(from_host_double<T>(t_s)));
 
     fc::RotorCommand<double> applied;
-    if (spec.through_can_codec) {
-      applied = codec.command(command, k);
-    } else {
-      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = command.rotor_speed_rad_s[i];
+    if constexpr (!fc::math::kIsFixed<T>) {
+      if (spec.through_can_codec) applied = codec.command(command, k);
+    }
+    if (!spec.through_can_codec) {
+      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = to_host_double(command.rotor_speed_rad_s[i]);
     }
     std::array<double, 4> speeds{};
     for (std::size_t i = 0; i < 4; ++i) speeds[i] = applied.rotor_speed_rad_s[i];
@@ -242,6 +257,7 @@ RunSummary fly_as(const FlightSpec& spec) {
                           status.mixer_saturation_count};
   if (on_estimate) summary.estimator = estimator->accuracy(vehicle);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if constexpr (fc::math::kIsFixed<T>) summary.fixed_overflow_count = fc::math::fixed_overflow_count();
   return summary;
 }
 
@@ -254,7 +270,12 @@ EnvelopeSpec envelope_of(const FlightSpec& spec) {
 }
 
 RunSummary fly(const FlightSpec& spec) {
-  return spec.precision == Precision::kDouble ? fly_as<double>(spec) : fly_as<float>(spec);
+  switch (spec.precision) {
+    case Precision::kDouble: return fly_as<double>(spec);
+    case Precision::kFixed: return fly_as<fc::Q32>(spec);
+    case Precision::kFloat: break;
+  }
+  return fly_as<float>(spec);
 }
 
 }  // namespace sil

@@ -68,6 +68,9 @@ struct RunSummary {
   double wall_time_s = 0.0;
   double final_time_s = 0.0;
   std::optional<EstimatorAccuracy> estimator;  ///< absent unless the run flew on the estimate
+  /// Saturations of the fixed-point scalar during the run (fc::math::fixed_overflow_count);
+  /// absent for float and double runs.
+  std::optional<std::uint32_t> fixed_overflow_count;
 };
 
 class RunMetrics {

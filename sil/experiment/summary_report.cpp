@@ -116,6 +116,7 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
                  "\"mixer_saturated\": %u},\n   \"scenario\": ",
                  s.limit_counts.tilt_limited, s.limit_counts.lift_limited, s.limit_counts.envelope_clamped,
                  s.limit_counts.mixer_saturated);
+    if (s.fixed_overflow_count) std::fprintf(f, "   \"fixed_overflow_count\": %u,\n", *s.fixed_overflow_count);
     write_scenario_json(f, r.spec);
     std::fprintf(f, "}%s\n", n + 1 < runs.size() ? "," : "");
   }
@@ -184,6 +185,12 @@ void print_table(const std::vector<RunRecord>& runs) {
                 e.final_gyro_bias_err_rad_s[0] * 180.0 / 3.14159265358979323846,
                 e.final_gyro_bias_err_rad_s[1] * 180.0 / 3.14159265358979323846,
                 e.final_gyro_bias_err_rad_s[2] * 180.0 / 3.14159265358979323846);
+  }
+  for (const auto& r : runs) {
+    if (!r.summary.fixed_overflow_count) continue;
+    std::printf("fixed-point saturations (overflow counter), %s %s: %u\n",
+                std::string(fc::position_law_name(r.spec.controller)).c_str(), envelope_name(r.spec.envelope),
+                *r.summary.fixed_overflow_count);
   }
 }
 

@@ -19,3 +19,11 @@ endif()
 add_executable(flight_mode_closed_loop_tests flight_mode_closed_loop_test.cpp)
 target_link_libraries(flight_mode_closed_loop_tests PRIVATE sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(flight_mode_closed_loop_tests)
+
+# --- Fixed-point scalar (issue 10): the core in Q31.32 flying the helix in process.
+add_executable(fixed_point_flight_tests fixed_point_flight_test.cpp)
+target_link_libraries(fixed_point_flight_tests PRIVATE sil_experiment GTest::gtest_main fc_warnings)
+gtest_discover_tests(fixed_point_flight_tests)
+add_executable(fixed_point_range_probe_test fixed_point_range_probe_test.cpp)
+target_link_libraries(fixed_point_range_probe_test PRIVATE fc_core sil_plant GTest::gtest_main fc_warnings)
+gtest_discover_tests(fixed_point_range_probe_test)

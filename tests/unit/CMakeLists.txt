@@ -52,3 +52,13 @@ add_executable(flight_mode_tests
 target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 target_include_directories(flight_mode_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(flight_mode_tests)
+
+# --- Fixed-point scalar (issue 10): the Q31.32 type and its math facade, against exact
+# 128-bit integers and long double (docs/fixed-point.md).
+add_executable(fixed_point_tests
+  fixed_point_arithmetic_test.cpp
+  fixed_point_eigen_test.cpp
+  fixed_point_math_test.cpp
+)
+target_link_libraries(fixed_point_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+gtest_discover_tests(fixed_point_tests)
