@@ -82,6 +82,7 @@ FlightSpec flight_spec_for(const CampaignSpec& campaign, const Draw& draw, fc::P
   FlightSpec spec;
   spec.controller = controller;
   spec.precision = campaign.precision;
+  spec.state_source = campaign.state_source;
   spec.envelope = EnvelopeChoice::kFeasible;
   const auto& h = fc::FlightControllerConfig<double>::kFeasibleDecayRates;
   spec.decay_rates_1_s = {h[0], h[1], h[2]};

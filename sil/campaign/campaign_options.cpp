@@ -75,6 +75,9 @@ bool take(CampaignOptions& o, std::string_view name, std::string_view value) {
   } else if (name == "--precision") {
     if (value != "float" && value != "double") return false;
     s.precision = value == "double" ? Precision::kDouble : Precision::kFloat;
+  } else if (name == "--state-source") {
+    if (value != "truth" && value != "estimator") return false;
+    s.state_source = value == "estimator" ? StateSource::kEstimator : StateSource::kTruth;
   } else if (name == "--jobs") {
     if (!to_long(value, 1, 1024, n)) return false;
     o.jobs = static_cast<unsigned>(n);
@@ -99,7 +102,8 @@ void print_campaign_usage() {
   std::puts(
       "usage: campaign --runs N --seed S [--profile realistic|ideal]\n"
       "                [--controllers bndic,ndic-eso,ndic-hdo,ppc-ndic-hdo] [--configs paper,flight]\n"
-      "                [--precision float|double] [--jobs J] [--duration S] [--out DIR]\n"
+      "                [--precision float|double] [--state-source truth|estimator]\n"
+      "                [--jobs J] [--duration S] [--out DIR]\n"
       "                [--shard K/N]          fly the K-th (1..N) of N disjoint slices: DIR/shard_K_of_N.txt\n"
       "       campaign --merge DIR... [--out DIR]   combine shard files into the unsharded summary\n"
       "       campaign --sweep PARAM|all [--seed S --profile P --controllers .. --configs .. --duration S]\n"

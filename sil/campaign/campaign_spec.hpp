@@ -34,6 +34,8 @@ struct CampaignSpec {
   std::vector<fc::PositionLawKind> controllers{fc::kAllPositionLaws.begin(), fc::kAllPositionLaws.end()};
   std::vector<ControllerProfile> configs{ControllerProfile::kPaper, ControllerProfile::kFlight};
   Precision precision = Precision::kFloat;
+  /// What every flight's controller is fed: the (sensed) truth or the onboard estimator.
+  StateSource state_source = StateSource::kTruth;
   double duration_s = 30.0;
   Shard shard{};
 };

@@ -46,7 +46,7 @@ std::string joined_configs(const CampaignSpec& s) {
 std::string definition(const CampaignSpec& s) {
   std::ostringstream o;
   o << "seed " << s.seed << "\nruns " << s.runs << "\nprofile " << draw_profile_name(s.profile) << "\nprecision "
-    << precision_name(s.precision) << "\nduration_s " << hex(s.duration_s) << "\ncontrollers " << joined_controllers(s)
+    << precision_name(s.precision) << "\nstate_source " << state_source_name(s.state_source) << "\nduration_s " << hex(s.duration_s) << "\ncontrollers " << joined_controllers(s)
     << "\nconfigs " << joined_configs(s) << "\n";
   return o.str();
 }
@@ -91,14 +91,17 @@ bool parse_definition(std::istream& in, CampaignSpec& s) {
   std::string key;
   std::string profile;
   std::string precision;
+  std::string state_source;
   std::string duration;
   std::string controllers;
   std::string configs;
-  in >> key >> s.seed >> key >> s.runs >> key >> profile >> key >> precision >> key >> duration >> key >> controllers >>
+  in >> key >> s.seed >> key >> s.runs >> key >> profile >> key >> precision >> key >> state_source >> key >> duration >> key >> controllers >>
       key >> configs;
   if (!in || !read_double(duration, s.duration_s)) return false;
   s.profile = profile == "ideal" ? DrawProfile::kIdeal : DrawProfile::kRealistic;
   s.precision = precision == "double" ? Precision::kDouble : Precision::kFloat;
+  if (state_source != "truth" && state_source != "estimator") return false;
+  s.state_source = state_source == "estimator" ? StateSource::kEstimator : StateSource::kTruth;
   s.controllers.clear();
   std::istringstream cs(controllers);
   for (std::string name; std::getline(cs, name, ',');) {

@@ -85,11 +85,12 @@ bool write_sweep_json(const std::string& path, const CampaignSpec& campaign, con
   std::FILE* f = file.get();
   const SweepFactor& factor = *r.factor;
   std::fprintf(f, "{\n  \"schema\": \"ppcfc-campaign-sweep/1\",\n  \"factor\": \"%s\",\n  \"unit\": \"%s\",\n"
-               "  \"profile\": \"%s\",\n  \"seed\": %llu,\n  \"precision\": \"%s\",\n  \"duration_s\": %.9g,\n"
+               "  \"profile\": \"%s\",\n  \"seed\": %llu,\n  \"precision\": \"%s\",\n  \"state_source\": \"%s\",\n  \"duration_s\": %.9g,\n"
                "  \"nominal\": %.9g,\n  \"step\": %.9g,\n  \"geometric\": %s,\n  \"limits\": [%.9g, %.9g],\n"
                "  \"walks\": [",
                factor.name, factor.unit, draw_profile_name(campaign.profile),
-               static_cast<unsigned long long>(campaign.seed), precision_name(campaign.precision), campaign.duration_s,
+               static_cast<unsigned long long>(campaign.seed), precision_name(campaign.precision),
+               state_source_name(campaign.state_source), campaign.duration_s,
                r.nominal, factor.step, factor.geometric ? "true" : "false", factor.low_limit, factor.high_limit);
   for (std::size_t w = 0; w < r.walks.size(); ++w) {
     const SweepWalk& walk = r.walks[w];
