@@ -76,7 +76,7 @@ struct FlightControllerStatus {
   std::uint32_t tilt_limited_count = 0;     ///< position ticks with the tilt limit active.
   std::uint32_t thrust_limited_count = 0;   ///< position ticks with a lift limit active.
   std::uint32_t envelope_clamp_count = 0;   ///< PPC axis-ticks outside the transform's domain.
-  std::uint32_t rejected_position_samples = 0;  ///< non-finite or implausible state, or non-finite reference.
+  std::uint32_t rejected_position_samples = 0;  ///< non-finite or implausible state or reference.
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
   std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
   // --- written by the attitude loop

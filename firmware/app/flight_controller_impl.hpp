@@ -20,6 +20,12 @@ template <typename T>
 inline constexpr T kMaxPlausibleAngle_rad = T(1e3);  ///< Euler angles are not wrapped by every source
 template <typename T>
 inline constexpr T kMaxPlausibleBodyRate_rad_s = T(100);  ///< a 2000 deg/s gyro saturates at 35
+/// The reference is bounded like the state (position, velocity, yaw as an angle), and its
+/// acceleration at 100 g, forty times what the lift limit (2.5 g) can give: a finite 1e38
+/// reference acceleration passed the finiteness check, overflowed inside the HDO to NaN
+/// and froze the position loop (found by tests/fuzz, docs/reliability.md).
+template <typename T>
+inline constexpr T kMaxPlausibleReferenceAccel_m_s2 = T(1e3);
 
 template <typename T>
 bool plausible(T x, T bound) {
@@ -34,6 +40,16 @@ bool plausible_attitude(const VehicleState<T>& s) {
     }
   }
   return true;
+}
+template <typename T>
+bool plausible_vec3(const Vec3<T>& v, T bound) {
+  return plausible(v[0], bound) && plausible(v[1], bound) && plausible(v[2], bound);
+}
+template <typename T>
+bool plausible_reference(const PositionReference<T>& r) {
+  return plausible_vec3(r.position_m, kMaxPlausiblePosition_m<T>) &&
+         plausible_vec3(r.velocity_m_s, kMaxPlausibleVelocity_m_s<T>) &&
+         plausible_vec3(r.accel_m_s2, kMaxPlausibleReferenceAccel_m_s2<T>) && plausible(r.yaw_rad, kMaxPlausibleAngle_rad<T>);
 }
 template <typename T>
 bool plausible_state(const VehicleState<T>& s) {
@@ -166,8 +182,7 @@ Vec3<T> FlightController<T>::position_disturbance_accel() const {
 template <typename T>
 void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T>& state,
                                         const PositionReference<T>& ref) {
-  if (!detail::plausible_state(state) || !ref.position_m.allFinite() || !ref.velocity_m_s.allFinite() ||
-      !ref.accel_m_s2.allFinite() || !math::is_finite(ref.yaw_rad)) {
+  if (!detail::plausible_state(state) || !detail::plausible_reference(ref)) {
     ++status_.rejected_position_samples;
     return;
   }
@@ -279,7 +294,7 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
                                                    T yaw_reference_rad) {
   const Vec3<T> euler = detail::to_vec3(state.euler_rad);
   const Vec3<T> body_rate = detail::to_vec3(state.body_rate_rad_s);
-  if (!detail::plausible_attitude(state) || !math::is_finite(yaw_reference_rad)) {
+  if (!detail::plausible_attitude(state) || !detail::plausible(yaw_reference_rad, detail::kMaxPlausibleAngle_rad<T>)) {
     ++status_.rejected_attitude_samples;
     return last_command_;
   }

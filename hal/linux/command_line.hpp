@@ -46,7 +46,7 @@ struct SilNodeOptions {
 
 enum class OptionUse : unsigned char { kTaken, kNotMine, kBadValue };
 
-/// Takes `name value` when it is one of SilNodeOptions.
+/// Takes `name value` when it is one of SilNodeOptions. kNotMine and kBadValue leave `o` untouched.
 inline OptionUse take_sil_node_option(std::string_view name, std::string_view value, SilNodeOptions& o) {
   if (name == "--interface") {
     o.interface_name = value;
@@ -55,7 +55,10 @@ inline OptionUse take_sil_node_option(std::string_view name, std::string_view va
     o.lockstep = value == "lockstep";
   } else if (name == "--duration") {
     // Bounded: a day of flight; 5e77 s would overflow the tick count (and size buffers).
-    if (!to_double(value, o.duration_s) || o.duration_s <= 0.0 || o.duration_s > 86400.0) return OptionUse::kBadValue;
+    // Read into a local: a refused value must not stay behind in the options.
+    double duration_s = 0.0;
+    if (!to_double(value, duration_s) || duration_s <= 0.0 || duration_s > 86400.0) return OptionUse::kBadValue;
+    o.duration_s = duration_s;
   } else if (name == "--out") {
     o.out_dir = value;
   } else {

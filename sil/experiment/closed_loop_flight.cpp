@@ -120,7 +120,7 @@ RunSummary fly_as(const FlightSpec& spec) {
     if (spec.through_can_codec) {
       applied = codec.command(command, k);
     } else {
-      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = command.rotor_speed_rad_s[i];
+      for (std::size_t i = 0; i < 4; ++i) applied.rotor_speed_rad_s[i] = static_cast<double>(command.rotor_speed_rad_s[i]);
     }
     std::array<double, 4> speeds{};
     for (std::size_t i = 0; i < 4; ++i) speeds[i] = applied.rotor_speed_rad_s[i];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hal/linux/command_line.hpp"
@@ -72,6 +73,10 @@ std::string triple(const std::array<double, 3>& v) { return number(v[0]) + "," +
 
 }  // namespace
 
+namespace {
+OptionResult apply_scenario_option_in_place(std::string_view name, std::string_view value, FlightSpec& spec);
+}  // namespace
+
 const char* scenario_option_usage() {
   return "  scenario (docs/plant-realism.md; every effect off by default = the paper's experiment):\n"
          "    --config paper|flight          controller configuration (default paper)\n"
@@ -89,6 +94,18 @@ const char* scenario_option_usage() {
 }
 
 OptionResult apply_scenario_option(std::string_view name, std::string_view value, FlightSpec& spec) {
+  // Applied to a copy, kept only when taken: most options parse into the spec, then check
+  // the range (and a vector can fail on its third component), so a refused value used to
+  // stay behind (found by tests/fuzz).
+  FlightSpec candidate = spec;
+  const OptionResult result = apply_scenario_option_in_place(name, value, candidate);
+  if (result == OptionResult::kTaken) spec = std::move(candidate);
+  return result;
+}
+
+namespace {
+
+OptionResult apply_scenario_option_in_place(std::string_view name, std::string_view value, FlightSpec& spec) {
   VehicleScenario& s = spec.scenario;
   SensorProfile& sensors = s.sensors;
   double v = 0.0;
@@ -171,6 +188,8 @@ OptionResult apply_scenario_option(std::string_view name, std::string_view value
   }
   return ok ? OptionResult::kTaken : OptionResult::kBadValue;
 }
+
+}  // namespace
 
 void write_scenario_json(std::FILE* f, const FlightSpec& spec) {
   const VehicleScenario& s = spec.scenario;

@@ -14,7 +14,7 @@ namespace sil {
 enum class OptionResult { kTaken, kNotMine, kBadValue };
 
 /// Applies one scenario option (--sensor-profile, --motor-lag-ms, --mass-scale, ...; the
-/// list is scenario_option_usage()) to the spec. kNotMine leaves the spec untouched.
+/// list is scenario_option_usage()) to the spec. kNotMine and kBadValue leave the spec untouched.
 OptionResult apply_scenario_option(std::string_view name, std::string_view value, FlightSpec& spec);
 
 /// The options apply_scenario_option() understands, for usage texts.

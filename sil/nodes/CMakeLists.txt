@@ -3,10 +3,15 @@ add_executable(plant_node plant_node_main.cpp)
 target_include_directories(plant_node PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(plant_node PRIVATE sil_experiment sil_plant fc_protocol hal_linux fc_warnings)
 
+# The candump-line reader, without a main (canlog_decode, the fuzz harness).
+add_library(sil_candump STATIC candump_line.cpp)
+target_include_directories(sil_candump PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sil_candump PUBLIC fc_interfaces PRIVATE fc_warnings)
+
 # Reads a candump -l / -L log and decodes every state and RawCommand transfer.
 add_executable(canlog_decode canlog_decode_main.cpp)
 target_include_directories(canlog_decode PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(canlog_decode PRIVATE fc_protocol fc_warnings)
+target_link_libraries(canlog_decode PRIVATE sil_candump fc_protocol fc_warnings)
 
 # Sends malformed traffic (tests/sil case c).
 add_executable(can_inject can_inject_main.cpp)

@@ -27,3 +27,9 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 gtest_discover_tests(core_tests)
+
+# --- Fuzzing and coverage (issue 12): regression tests of the fuzz targets' findings
+# (tests/fuzz, docs/reliability.md).
+add_executable(fuzz_findings_tests fuzz_findings_test.cpp)
+target_link_libraries(fuzz_findings_tests PRIVATE fc_core sil_candump sil_experiment GTest::gtest_main fc_warnings)
+gtest_discover_tests(fuzz_findings_tests)

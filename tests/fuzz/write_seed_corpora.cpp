@@ -1,0 +1,281 @@
+// Writes the fuzz targets' seed corpora (tests/fuzz/corpus/<target>/) from the project's
+// own encoders, so that the fuzzers start from inputs the code really sees: RawCommand
+// frames of encode_raw_command, vehicle-state transfers of encode_vehicle_state and
+// encode_vehicle_state_fd, candump lines of those frames, the scenario command lines of
+// scenario_command_line, and controller segments around hover.
+//
+//   write_seed_corpora OUT_DIR     (tools/fuzz-smoke --seeds rewrites the committed corpora)
+//
+// Deterministic: the same files on every run, so a rewrite shows no diff unless an
+// encoder changed.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/vehicle_state_fd.hpp"
+#include "firmware/protocol/vehicle_state_message.hpp"
+#include "hal/linux/command_line.hpp"
+#include "sil/experiment/scenario_options.hpp"
+#include "tests/fuzz/frame_stream.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace fc::protocol;
+using fc::fuzz::append_record;
+
+class CorpusWriter {
+ public:
+  CorpusWriter(const fs::path& root, const std::string& target) : dir_(root / target) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void add(const std::string& bytes) {
+    char name[32];
+    std::snprintf(name, sizeof name, "seed_%02d", count_++);
+    std::FILE* f = std::fopen((dir_ / name).c_str(), "wb");
+    if (f == nullptr || std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) {
+      std::fprintf(stderr, "write_seed_corpora: cannot write %s\n", (dir_ / name).c_str());
+      std::exit(1);
+    }
+    std::fclose(f);
+  }
+  int count() const { return count_; }
+
+ private:
+  fs::path dir_;
+  int count_ = 0;
+};
+
+template <typename T>
+void put(std::string& out, T v) {
+  const auto* p = reinterpret_cast<const char*>(&v);
+  out.append(p, sizeof v);
+}
+
+/// take_scalar's raw-bits class (kind 0) for a float.
+void put_raw_float(std::string& out, float v) {
+  out.push_back(0);
+  put(out, v);
+}
+template <typename T>
+void put_raw_scalar(std::string& out, T v) {
+  out.push_back(0);
+  put(out, v);
+}
+
+fc::VehicleState<double> helix_state(int k) {
+  // A point on the paper's helix and its derivative, with a tilt and a rate, so that every
+  // field carries a non-trivial code.
+  const double t = 0.37 * k;
+  fc::VehicleState<double> s;
+  s.position_m = {2.0 * std::cos(t), 2.0 * std::sin(t), -1.0 - 0.1 * t};
+  s.velocity_m_s = {-0.6 * std::sin(t), 0.6 * std::cos(t), -0.1};
+  s.euler_rad = {0.05 * std::sin(3 * t), -0.04 * std::cos(2 * t), 0.3 * t - 2.0};
+  s.body_rate_rad_s = {0.2 * std::cos(t), -0.1, 0.3};
+  return s;
+}
+
+void raw_command_corpus(const fs::path& root) {
+  CorpusWriter w(root, "raw_command");
+  const std::vector<std::array<float, 4>> speeds = {
+      {0, 0, 0, 0},       {60, 60, 60, 60},        {248.2F, 250.1F, 249.0F, 251.3F}, {500, 500, 500, 500},
+      {-1, 600, 0.5F, 499.99F}, {std::numeric_limits<float>::quiet_NaN(), 100, std::numeric_limits<float>::infinity(), 1e-40F}};
+  std::uint8_t tid = 0;
+  for (const auto& sp : speeds) {
+    for (const std::uint8_t flags : {std::uint8_t{0}, std::uint8_t{4 | 8}}) {
+      fc::RotorCommand<float> cmd;
+      for (std::size_t i = 0; i < 4; ++i) cmd.rotor_speed_rad_s[i] = sp[i];
+      const CanFrame f = encode_raw_command(cmd, RawCommandScaling{}, tid++, kFlightControllerNodeId);
+      std::string s;
+      s.push_back(static_cast<char>(flags));
+      put(s, f.id);
+      s.push_back(static_cast<char>(f.dlc));
+      s.append(reinterpret_cast<const char*>(f.data.data()), 8);
+      if ((flags & 4U) != 0) put_raw_float(s, flags == 12 && sp[0] == 0 ? 1e-36F : 400.0F);
+      for (float v : sp) put_raw_float(s, v);
+      if ((flags & 8U) != 0) put_raw_float(s, 500.0F);
+      s.push_back(static_cast<char>(tid));
+      w.add(s);
+    }
+  }
+  std::printf("raw_command: %d\n", w.count());
+}
+
+void classic_receiver_corpus(const fs::path& root) {
+  CorpusWriter w(root, "vehicle_state_receiver");
+  for (int variant = 0; variant < 12; ++variant) {
+    std::string s;
+    s.push_back(static_cast<char>(variant == 5 ? 0x0B : 0));  // variant 5: 500 us transfer timeout
+    const int transfers = 2 + variant % 4;
+    for (int k = 0; k < transfers; ++k) {
+      fc::VehicleState<double> state = helix_state(variant * 7 + k);
+      if (variant == 3 && k == 1) state.euler_rad[0] = std::numeric_limits<double>::quiet_NaN();  // invalid code
+      if (variant == 4 && k == 1) state.position_m[2] = 40.0;  // out of range: invalid code
+      const auto tid = static_cast<std::uint8_t>(variant == 6 && k == 1 ? 0 : k);  // 6: duplicate transfer ID
+      CanFrame frames[kVehicleStateFrameCount];
+      const std::size_t n = encode_vehicle_state(state, tid, kPlantNodeId, frames, kVehicleStateFrameCount);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (variant == 7 && k == 1 && i == 1) continue;  // a lost frame
+        CanFrame f = frames[i];
+        if (variant == 8 && k == 0 && i == 2) f.data[3] ^= 0x10;  // a flipped bit: bad CRC
+        const std::uint16_t step = i == 0 ? 1000 : 120;
+        append_record(s, to_any(f), step, fc::fuzz::kClassicData, variant == 9 && k == 1 && i == 0);
+        if (variant == 10 && i == 1) append_record(s, to_any(f), 10, fc::fuzz::kClassicData);  // delivered twice
+      }
+      if (variant == 11) {  // a RawCommand frame between transfers
+        const CanFrame cmd = encode_raw_command(fc::RotorCommand<float>{}, RawCommandScaling{}, 0, kFlightControllerNodeId);
+        append_record(s, to_any(cmd), 50, fc::fuzz::kClassicData);
+      }
+    }
+    w.add(s);
+  }
+  std::printf("vehicle_state_receiver: %d\n", w.count());
+}
+
+void fd_receiver_corpus(const fs::path& root) {
+  CorpusWriter w(root, "vehicle_state_fd_receiver");
+  for (int variant = 0; variant < 12; ++variant) {
+    std::string s;
+    s.push_back(0);  // default config
+    const int transfers = 2 + variant % 3;
+    for (int k = 0; k < transfers; ++k) {
+      fc::VehicleState<double> state = helix_state(variant * 5 + k);
+      if (variant == 3 && k == 1) state.velocity_m_s[0] = 150.0;  // beyond the limits: NaN on the wire
+      if (variant == 4) state.euler_rad[0] = 1.5707963267948966;  // at the roll limit
+      const auto tid = static_cast<std::uint8_t>(variant == 5 && k == 1 ? 0 : k);
+      std::uint64_t sample_us = 1000U * static_cast<std::uint64_t>(k + 1);
+      if (variant == 6 && k == 1) sample_us = 500;  // sample time backwards
+      if (variant == 7 && k == 1) sample_us = 1000;  // a repeated sample
+      if (variant == 8) sample_us = kVehicleStateFdMaxSampleTimeUs - 5 + static_cast<std::uint64_t>(k);
+      CanAnyFrame f;
+      encode_vehicle_state_fd(state, sample_us, tid, kPlantNodeId, f);
+      if (variant == 9 && k == 1) f.fd = false;
+      if (variant == 10 && k == 1) f.length = 48;
+      append_record(s, f, 1000, fc::fuzz::kFdData);
+      if (variant == 11) {
+        const CanFrame cmd = encode_raw_command(fc::RotorCommand<float>{}, RawCommandScaling{}, 0, kFlightControllerNodeId);
+        append_record(s, to_any(cmd), 100, fc::fuzz::kFdData);
+      }
+    }
+    w.add(s);
+  }
+  std::printf("vehicle_state_fd_receiver: %d\n", w.count());
+}
+
+std::string candump_line(double t, const CanAnyFrame& f, const char* iface = "vcan0") {
+  char buf[256];
+  int n = std::snprintf(buf, sizeof buf, "(%.6f) %s %08X#%s", t, iface, static_cast<unsigned>(f.id), f.fd ? "#1" : "");
+  std::string line(buf, static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < f.length; ++i) {
+    std::snprintf(buf, sizeof buf, "%02X", f.data[i]);
+    line += buf;
+  }
+  return line + "\n";
+}
+
+void candump_corpus(const fs::path& root) {
+  CorpusWriter w(root, "candump_line");
+  const double t0 = 1765900000.123456;  // a Unix time, as candump -L writes
+  for (int k = 0; k < 6; ++k) {
+    CanFrame frames[kVehicleStateFrameCount];
+    encode_vehicle_state(helix_state(k), static_cast<std::uint8_t>(k), kPlantNodeId, frames, kVehicleStateFrameCount);
+    for (const CanFrame& f : frames) w.add(candump_line(k == 0 ? 0.000123 : t0 + 0.001 * k, to_any(f)));
+    CanAnyFrame fd;
+    encode_vehicle_state_fd(helix_state(k), 1000U * static_cast<unsigned>(k), static_cast<std::uint8_t>(k), kPlantNodeId, fd);
+    w.add(candump_line(t0 + 0.001 * k + 0.0002, fd, k % 2 == 0 ? "vcan0" : "can1"));
+  }
+  fc::RotorCommand<float> hover;
+  hover.rotor_speed_rad_s.fill(248.0F);
+  w.add(candump_line(t0, to_any(encode_raw_command(hover, RawCommandScaling{}, 3, kFlightControllerNodeId))));
+  w.add("(1765900000.000001) vcan0 123#R\n");
+  w.add("(1765900000.000002) vcan0 7FF#DEADBEEF\n");
+  w.add("(1765900000.000003) vcan0 12345678#\n");
+  std::printf("candump_line: %d\n", w.count());
+}
+
+std::string tokens_to_input(const std::string& command_line) {
+  std::string s = command_line;
+  for (char& c : s) {
+    if (c == ' ') c = '\0';
+  }
+  return s;
+}
+
+void command_line_corpus(const fs::path& root) {
+  CorpusWriter w(root, "command_line");
+  sil::FlightSpec spec;
+  w.add(tokens_to_input(sil::scenario_command_line(spec)));
+  const std::vector<std::vector<std::string>> edits = {
+      {"--sensor-profile", "mocap"}, {"--sensor-profile", "harsh", "--motor-lag-ms", "25"},
+      {"--config", "flight", "--reference", "lemniscate"}, {"--mass-scale", "1.1", "--inertia-scale", "1,1.2,0.9"},
+      {"--wind", "0.5,-0.2,0", "--wind-step", "3:1,0,0", "--gust-rms-n", "0.2"},
+      {"--glitch", "4", "--dropout", "5:0.2", "--kick", "6:0.5,0,0"},
+      {"--seed", "42", "--initial-offset", "0.1,0.2,-0.3", "--initial-velocity", "0,0,0.1"},
+      {"--sensor-latency-ms", "12", "--sensor-period-ms", "10", "--lift-decay-per-s", "0.01"}};
+  for (const auto& e : edits) {
+    sil::FlightSpec s;
+    for (std::size_t i = 0; i + 1 < e.size(); i += 2) sil::apply_scenario_option(e[i], e[i + 1], s);
+    w.add(tokens_to_input(sil::scenario_command_line(s)));
+  }
+  w.add(tokens_to_input("--interface vcan0 --mode lockstep --duration 30 --out out/sil --through-can"));
+  w.add(tokens_to_input("--mode realtime --duration 86400 -h --classic-state"));
+  w.add(tokens_to_input("--duration 5e77"));
+  w.add(tokens_to_input("--duration 3O --mass-scale -1"));
+  std::printf("command_line: %d\n", w.count());
+}
+
+void flight_controller_corpus(const fs::path& root) {
+  CorpusWriter w(root, "flight_controller");
+  // Every law x configuration x precision, each with one segment of a plausible disturbed
+  // hover, and a second segment with one garbage channel.
+  for (int select = 0; select < 16; ++select) {
+    const bool is_double = (select & 8) != 0;
+    std::string s;
+    s.push_back(static_cast<char>(select));
+    // Segment 1: 40 ticks, roll and x position off hover.
+    s.push_back(39);
+    put<std::uint16_t>(s, (1U << 0) | (1U << 6));
+    s.push_back(0);
+    if (is_double) {
+      put_raw_scalar<double>(s, 0.3);
+      put_raw_scalar<double>(s, 0.1);
+    } else {
+      put_raw_scalar<float>(s, 0.3F);
+      put_raw_scalar<float>(s, 0.1F);
+    }
+    // Segment 2: 20 ticks, garbage in one channel (alternating with clean samples).
+    s.push_back(19);
+    const int channel = select % 16;
+    put<std::uint16_t>(s, static_cast<std::uint16_t>(1U << channel));
+    s.push_back(1);
+    const int n = channel >= 12 && channel < 15 ? 3 : 1;
+    for (int k = 0; k < n; ++k) {
+      s.push_back(static_cast<char>(2 + (k % 4)));  // max, denormal, inf, NaN
+      if (k % 4 == 1) s.push_back(3);
+    }
+    w.add(s);
+  }
+  std::printf("flight_controller: %d\n", w.count());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: write_seed_corpora OUT_DIR\n");
+    return 2;
+  }
+  const fs::path root = argv[1];
+  raw_command_corpus(root);
+  classic_receiver_corpus(root);
+  fd_receiver_corpus(root);
+  candump_corpus(root);
+  command_line_corpus(root);
+  flight_controller_corpus(root);
+  return 0;
+}
