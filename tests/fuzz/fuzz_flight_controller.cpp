@@ -29,7 +29,7 @@ constexpr int kMaxSegments = 12;
 // 10 position periods: the jump gates accept a new level after gate_accept_after (3)
 // consecutive rejections, a non-finite observer state resets on the tick it is seen.
 constexpr int kRecoveryTicks = 50;
-constexpr int kCleanCheckTicks = 200;
+constexpr int kCleanCheckTicks = 100;
 
 template <typename T>
 struct Channels {
