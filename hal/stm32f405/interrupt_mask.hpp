@@ -9,6 +9,8 @@ namespace fc::hal::stm32f405 {
 
 class InterruptMask {
  public:
+  // The mrs writes saved_primask_ (an asm output operand, which cppcheck does not read).
+  // cppcheck-suppress uninitMemberVar
   InterruptMask() { asm volatile("mrs %0, primask\n cpsid i" : "=r"(saved_primask_)::"memory"); }
   ~InterruptMask() { asm volatile("msr primask, %0" ::"r"(saved_primask_) : "memory"); }
   InterruptMask(const InterruptMask&) = delete;

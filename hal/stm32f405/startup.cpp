@@ -56,13 +56,20 @@ void paint_stack() {
 
 }  // namespace
 
+// cppcheck's comparePointers (suppressed below, tools/static-checks): each start/end pair
+// is one region the linker script delimits with two symbols; comparing their addresses is
+// what every C runtime start-up does and the only way to walk a linker-defined region.
 extern "C" [[noreturn]] void Reset_Handler() {
   enable_fpu();
+  // cppcheck-suppress comparePointers
   for (std::uint32_t *src = &__data_load, *dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
+  // cppcheck-suppress comparePointers
   for (std::uint32_t* p = &__bss_start; p < &__bss_end; ++p) *p = 0;
+  // cppcheck-suppress comparePointers
   for (std::uint32_t* p = &__ccm_bss_start; p < &__ccm_bss_end; ++p) *p = 0;
   paint_stack();
   guard_stack();
+  // cppcheck-suppress comparePointers
   for (auto* ctor = __init_array_start; ctor < __init_array_end; ++ctor) (*ctor)();
   fc::hal::image_main();
 }
@@ -71,6 +78,8 @@ namespace fc::hal {
 
 std::uint32_t stack_high_water_bytes() {
   const std::uint32_t* p = &__stack_limit;
+  // One linker-defined region (see Reset_Handler on comparePointers).
+  // cppcheck-suppress comparePointers
   while (p < &__stack_top && *p == kStackPaint) ++p;
   return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&__stack_top) -
                                     reinterpret_cast<std::uintptr_t>(p));
