@@ -25,6 +25,7 @@ struct StateSnapshot {
 };
 
 __attribute__((section(".ccm_bss"))) StaticObject<FlightController<float>> g_controller;
+__attribute__((section(".ccm_bss"))) StaticObject<FlightControllerConfig<float>> g_config;
 // Not in .ccm_bss: its constant initialiser (slot indices 0, 1, 2) must be loaded.
 TripleBuffer<StateSnapshot> g_snapshot;
 constexpr HelixTrajectory<float> kHelix{};
@@ -88,16 +89,17 @@ bool loops_alive(std::uint64_t tick_index) {
 
 FlightImageStatus g_flight_status;
 
-FlightControllerConfig<float> flight_config() {
-  FlightControllerConfig<float> config;
+void apply_flight_configuration(FlightControllerConfig<float>& config) {
   config.position_law = PositionLawKind::kPpcNdicHdo;
   config.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
-  return config;
 }
 
 FlightController<float>::ConfigureResult prepare_flight_loops() {
   FlightController<float>& controller = g_controller.construct();
-  const FlightControllerConfig<float> config = flight_config();
+  // The configuration (several hundred bytes) is built in static storage, not on the
+  // start-up stack: the static stack bound stacks every interrupt level on top of it.
+  FlightControllerConfig<float>& config = g_config.construct();
+  apply_flight_configuration(config);
   const auto result = controller.configure(config);
   g_position_divider = static_cast<std::uint64_t>(config.position_divider);
   g_period_s = config.attitude_period_s;

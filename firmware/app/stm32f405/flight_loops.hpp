@@ -18,8 +18,10 @@
 
 namespace fc::app {
 
-/// The flight configuration: PPC+NDIC+HDO, the paper's gains, the feasible decay rates.
-FlightControllerConfig<float> flight_config();
+/// Sets the flight image's configuration on a default-constructed one (built in place by
+/// prepare_flight_loops(), not on the stack): PPC+NDIC+HDO, the paper's gains, the feasible
+/// decay rates.
+void apply_flight_configuration(FlightControllerConfig<float>& config);
 
 /// Constructs and configures the controller (in .ccm_bss). Thread mode, before the tick.
 FlightController<float>::ConfigureResult prepare_flight_loops();
