@@ -1,16 +1,23 @@
 // No heap on the real-time path: a full 30 s flight of every controller in both
-// precisions, with every global allocation function hooked, counting only what happens
-// inside FlightController::tick().
+// precisions and both configurations, and the onboard estimator's 1 kHz update, with every
+// global allocation function hooked, counting only what happens inside the tick.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <new>
 #include <vector>
 
 #include "firmware/app/flight_controller.hpp"
+#include "firmware/estimation/inertial_navigation_filter.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
+
+// The replaced operator new takes its memory from __libc_malloc, so the replaced delete's
+// std::free is the matching release. Once GCC inlines both into one caller it cannot see
+// that and warns (a false positive for this file, whose whole point is the replacement).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
@@ -55,9 +62,10 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace {
 
 template <typename T>
-std::size_t allocations_in_ticks(fc::PositionLawKind law) {
+std::size_t allocations_in_ticks(fc::PositionLawKind law, bool flight_configuration = false) {
   auto controller = std::make_unique<fc::FlightController<T>>();
-  fc::FlightControllerConfig<T> config;
+  fc::FlightControllerConfig<T> config =
+      flight_configuration ? fc::FlightControllerConfig<T>::flight() : fc::FlightControllerConfig<T>{};
   config.position_law = law;
   EXPECT_EQ(controller->configure(config), fc::FlightController<T>::ConfigureResult::kOk);
   sil::QuadrotorPlant plant(sil::PlantParams::paper_perturbed(), sil::DisturbanceConfig{});
@@ -76,6 +84,31 @@ std::size_t allocations_in_ticks(fc::PositionLawKind law) {
     plant.set_rotor_speeds(applied);
     plant.advance(1e-3);
   }
+  return g_allocations;
+}
+
+// The estimator at rest: gyro zero, the accelerometer reading -g, a pose fix every 10 ms,
+// 30 s, so every path of update() (prediction, the delayed-horizon correction and the
+// replay through the buffered samples) runs inside the counted region many times.
+template <typename T>
+std::size_t allocations_in_estimator_updates() {
+  auto filter = std::make_unique<fc::InertialNavigationFilter<T>>();
+  EXPECT_EQ(filter->configure(typename fc::InertialNavigationFilter<T>::Params{}),
+            fc::InertialNavigationFilter<T>::ConfigureResult::kOk);
+  fc::ImuSample<T> imu;
+  imu.specific_force_m_s2 = {T(0), T(0), T(-9.81)};
+  imu.valid = true;
+  g_allocations = 0;
+  for (int k = 0; k <= 30000; ++k) {
+    fc::PoseFix<T> fix;
+    fix.position_m = {T(0), T(0), T(-1)};
+    fix.valid = k % 10 == 0;
+    g_counting = true;
+    const fc::VehicleState<T> estimate = filter->update(imu, fix);
+    g_counting = false;
+    EXPECT_TRUE(std::isfinite(static_cast<double>(estimate.position_m[2])));
+  }
+  EXPECT_GT(filter->counters().fixes_used, 0U);
   return g_allocations;
 }
 
@@ -98,7 +131,14 @@ TEST(NoHeap, ThirtySecondFlightsAllocateNothingInsideTheController) {
   for (fc::PositionLawKind law : fc::kAllPositionLaws) {
     EXPECT_EQ(allocations_in_ticks<float>(law), 0U) << fc::position_law_name(law) << " float";
     EXPECT_EQ(allocations_in_ticks<double>(law), 0U) << fc::position_law_name(law) << " double";
+    EXPECT_EQ(allocations_in_ticks<float>(law, true), 0U) << fc::position_law_name(law) << " float, flight()";
+    EXPECT_EQ(allocations_in_ticks<double>(law, true), 0U) << fc::position_law_name(law) << " double, flight()";
   }
+}
+
+TEST(NoHeap, TheEstimatorAllocatesNothingInItsUpdate) {
+  EXPECT_EQ(allocations_in_estimator_updates<float>(), 0U);
+  EXPECT_EQ(allocations_in_estimator_updates<double>(), 0U);
 }
 
 }  // namespace
