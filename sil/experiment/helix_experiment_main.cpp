@@ -1,6 +1,7 @@
 // The paper's experiment, in process: every controller x precision x envelope flies the
 // 30 s helix from the paper's initial state against the perturbed, disturbed plant.
 // Writes <out>/summary.json and one CSV per run, and prints the comparison table.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -127,6 +128,13 @@ int main(int argc, char** argv) {
   Options o;
   if (!parse(argc, argv, o)) {
     usage();
+    return 2;
+  }
+  const bool any_fixed = std::find(o.precisions.begin(), o.precisions.end(), sil::Precision::kFixed) != o.precisions.end();
+  if (any_fixed && (o.through_can_codec || o.scenario.state_source == sil::StateSource::kEstimator)) {
+    // Refused before anything flies: a run that cannot fly has no figures to report.
+    std::fprintf(stderr, "helix_experiment: the fixed-point build has no CAN codec twin and no estimator yet "
+                         "(--precisions fixed with --through-can-codec or --state-source estimator)\n");
     return 2;
   }
   std::error_code ec;
