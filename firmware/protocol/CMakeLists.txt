@@ -5,8 +5,12 @@
 # encoder) is in files of its own, so the flight image, which links only what it calls,
 # carries no double-precision code.
 add_library(fc_protocol STATIC
+  mocap_pose.cpp
+  mocap_pose_receiver.cpp
   raw_command.cpp
   raw_command_decode.cpp
+  raw_imu.cpp
+  raw_imu_receiver.cpp
   vehicle_state_fd.cpp
   vehicle_state_fd_receiver.cpp
   vehicle_state_message.cpp

@@ -10,7 +10,9 @@
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/estimation/inertial_navigation_filter.hpp"
 #include "firmware/guidance/reference_trajectory.hpp"
+#include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "sil/experiment/flight_log.hpp"
@@ -94,6 +96,7 @@ template <typename T>
 class EstimatorInLoop {
  public:
   bool configure(const FlightSpec& spec) {
+    through_can_codec_ = spec.through_can_codec;
     return filter_.configure(estimator_params<T>(spec)) == fc::InertialNavigationFilter<T>::ConfigureResult::kOk;
   }
 
@@ -108,6 +111,7 @@ class EstimatorInLoop {
     fix_t.position_m = cast_array<T>(fix.position_m);
     fix_t.attitude_wxyz = cast_array<T>(fix.attitude_wxyz);
     fix_t.valid = fix.valid;
+    if (through_can_codec_) through_codecs(vehicle, imu, fix, imu_t, fix_t);
     const fc::VehicleState<T> estimate = filter_.update(imu_t, fix_t);
     record(vehicle, estimate);
     return estimate;
@@ -133,6 +137,32 @@ class EstimatorInLoop {
   }
 
  private:
+  // The SIL's sensor path (plant_node --state-source estimator, estimator_state_source.hpp):
+  // RawIMU and MocapPose through their encoders and receivers, stamped on the tick clock.
+  void through_codecs(const VehicleSimulation& vehicle, const fc::ImuSample<double>& imu,
+                      const fc::PoseFix<double>& fix, fc::ImuSample<T>& imu_t, fc::PoseFix<T>& fix_t) {
+    const std::uint64_t tick = vehicle.tick();
+    const std::uint64_t now_us = 1000U * tick;
+    const auto tid = static_cast<std::uint8_t>(tick % 32U);
+    fix_t.valid = false;
+    if (fix.valid) {
+      const std::uint64_t age = std::min<std::uint64_t>(vehicle.pose_model().latency_ticks(), tick);
+      fc::protocol::CanAnyFrame frame;
+      fc::protocol::encode_mocap_pose(fix, now_us - 1000U * age, static_cast<std::uint8_t>(pose_count_++ % 32U),
+                                      fc::protocol::kPlantNodeId, frame);
+      if (pose_rx_.accept(frame, now_us)) fix_t = pose_rx_.latest_fix();
+    }
+    const ImuParams& p = vehicle.imu_model().params();
+    fc::protocol::RawImuCovariance cov;
+    for (std::size_t i = 0; i < 3; ++i) {
+      cov.diagonal[i] = p.gyro.noise_density_per_rt_hz * p.gyro.noise_density_per_rt_hz / kTick_s;
+      cov.diagonal[3 + i] = p.accel.noise_density_per_rt_hz * p.accel.noise_density_per_rt_hz / kTick_s;
+    }
+    fc::protocol::CanAnyFrame frame;
+    fc::protocol::encode_raw_imu(imu, now_us, kTick_s, cov, tid, fc::protocol::kPlantNodeId, frame);
+    imu_t = imu_rx_.accept(frame, now_us) ? imu_rx_.latest_sample() : fc::ImuSample<T>{};
+  }
+
   void record(const VehicleSimulation& vehicle, const fc::VehicleState<T>& estimate) {
     if (!filter_.initialized()) return;
     const fc::VehicleState<double> truth = vehicle.truth();
@@ -154,6 +184,10 @@ class EstimatorInLoop {
   }
 
   fc::InertialNavigationFilter<T> filter_{};
+  bool through_can_codec_ = false;
+  fc::protocol::BasicRawImuReceiver<T> imu_rx_{};
+  fc::protocol::BasicMocapPoseReceiver<T> pose_rx_{};
+  std::uint64_t pose_count_ = 0;
   EstimatorAccuracy accuracy_{};
   std::array<double, 3> sum_sq_p_{};
   std::array<double, 3> sum_sq_v_{};

@@ -39,7 +39,7 @@ void usage() {
       "                        [--precisions double,float,fixed] [--envelopes paper,feasible]\n"
       "                        [--feasible-h HX,HY,HZ] [--tilt-limit-deg DEG] [--duration S]\n"
       "                        [--log-every TICKS (0 = no CSV)] [--torque-reading torque|angular-acceleration]\n"
-      "                        [--through-can-codec]  (state and commands through the SIL's CAN encoders/decoders)\n"
+      "                        [--through-can-codec]  (state, or RawIMU + MocapPose on the estimate, and commands through the SIL's CAN codecs)\n"
       "                        [--through-classic-can-codec]  (the same with the classic three-frame state)");
   std::fputs(sil::scenario_option_usage(), stdout);
 }

@@ -4,6 +4,16 @@
 //   plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]
 //              [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]
 //              [--invalid-state-after-s S]   (sensor fault: NaN position from flight time S on)
+//              [--state-source truth|estimator]   (with the other scenario options)
+//
+// --state-source estimator: instead of the state, the plant publishes its sensors as the
+// onboard estimator reads them (docs/estimation.md): the IMU model's sample as
+// uavcan.equipment.ahrs.RawIMU every tick, and, on the ticks the motion-capture model
+// delivers a fix, ppcfc.MocapPose before it (so the flight controller has the tick's pose
+// when the tick's IMU sample arrives). The RawIMU timestamp is the sample clock (ticks x
+// 1 ms, as the state's sample time); the pose's capture time is that minus the pose's
+// latency. On the launch stand the vehicle's tick does not advance, so the sensor models
+// (memoised per tick) repeat the samples of flight tick 0.
 //
 // Every tick: publish the TRUE state (fd: one CAN FD frame of float32 values stamped with
 // the plant's clock, ticks x 1 ms, hold ticks included; classic: the three-frame
@@ -45,6 +55,8 @@
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "firmware/protocol/bus_load.hpp"
+#include "firmware/protocol/mocap_pose.hpp"
+#include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
@@ -161,6 +173,7 @@ class PlantNode {
     s.log_every_ticks = options_.log_every;
     s.profile = options_.scenario.profile;
     s.scenario = options_.scenario.scenario;
+    s.state_source = options_.scenario.state_source;
     return s;
   }
 
@@ -172,7 +185,7 @@ class PlantNode {
     so.interface_name = options_.interface_name.c_str();
     so.filters = &filter;
     so.filter_count = 1;
-    so.fd_frames = options_.fd_state;
+    so.fd_frames = options_.fd_state || on_estimate();
     if (!bus_.open(so)) {
       std::fprintf(stderr, "plant_node: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
                    std::strerror(errno));
@@ -202,7 +215,7 @@ class PlantNode {
       // 1. Publish the true state of this tick.
       const fc::VehicleState<double> truth = vehicle_.truth();
       tick_first_tid_ = state_tid_;
-      publish(sensed(vehicle_.measure()));
+      publish_tick(true);
 
       // 2. The command for it.
       bool got = false;
@@ -214,7 +227,7 @@ class PlantNode {
         for (int r = 0; !got && !link_lost && consecutive_misses_ == 0 && r < kStateRetransmissions; ++r) {
           ++state_retransmissions_;
           state_tid_ = fc::protocol::next_transfer_id(state_tid_);
-          publish(sensed(vehicle_.measure()));
+          publish_tick(false);
           got = receive_command(retry_wait_us, true);
           retry_wait_us = std::min(2U * retry_wait_us, kCommandWaitMaxUs);
         }
@@ -284,6 +297,56 @@ class PlantNode {
   }
 
  private:
+  bool on_estimate() const { return options_.scenario.state_source == sil::StateSource::kEstimator; }
+
+  // This tick's sensor frames: the state, or (estimator) the pose fix if one is delivered
+  // now (not again on a retransmission) and the IMU sample.
+  void publish_tick(bool first_of_tick) {
+    if (!on_estimate()) {
+      publish(sensed(vehicle_.measure()));
+      return;
+    }
+    const std::uint64_t now_us = ticks_ * 1000U;
+    std::array<fc::protocol::CanAnyFrame, 2> frames{};
+    std::size_t n = 0;
+    if (first_of_tick) {
+      const fc::PoseFix<double> fix = vehicle_.pose_fix();
+      if (fix.valid) {
+        const std::uint64_t age_ticks =
+            std::min<std::uint64_t>(vehicle_.pose_model().latency_ticks(), flight_tick_);
+        fc::protocol::MocapPoseEncodeReport report;
+        fc::protocol::encode_mocap_pose(fix, now_us - 1000U * age_ticks, pose_tid_, fc::protocol::kPlantNodeId,
+                                        frames[n++], &report);
+        if (report.invalid_field_mask != 0U) ++poses_with_invalid_fields_;
+        pose_tid_ = fc::protocol::next_transfer_id(pose_tid_);
+        ++poses_sent_;
+      }
+    }
+    fc::ImuSample<double> imu = vehicle_.imu_sample();
+    if (options_.invalid_state_after_s >= 0.0 && !held_ &&
+        static_cast<double>(flight_tick_) * kDt_s >= options_.invalid_state_after_s) {
+      imu.gyro_rad_s[0] = std::numeric_limits<double>::quiet_NaN();
+      ++invalid_states_injected_;
+    }
+    fc::protocol::RawImuEncodeReport report;
+    fc::protocol::encode_raw_imu(imu, now_us, kDt_s, imu_covariance(), state_tid_, fc::protocol::kPlantNodeId,
+                                 frames[n++], &report);
+    if (report.invalid_field_mask != 0U) ++states_with_invalid_fields_;
+    if (bus_.send_batch(frames.data(), n) != n) ++state_send_failures_;
+    ++states_sent_;
+  }
+
+  // The datasheet white noise per 1 kHz sample, the diagonal RawIMU carries.
+  fc::protocol::RawImuCovariance imu_covariance() const {
+    const sil::ImuParams& p = vehicle_.imu_model().params();
+    fc::protocol::RawImuCovariance c;
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.diagonal[i] = p.gyro.noise_density_per_rt_hz * p.gyro.noise_density_per_rt_hz / kDt_s;
+      c.diagonal[3 + i] = p.accel.noise_density_per_rt_hz * p.accel.noise_density_per_rt_hz / kDt_s;
+    }
+    return c;
+  }
+
   // What the sensors report: the scenario's measurement, or (fault injection) a sample with
   // a NaN position.
   fc::VehicleState<double> sensed(const fc::VehicleState<double>& truth) {
@@ -380,9 +443,22 @@ class PlantNode {
     const auto& b = bus_.counters();
     const std::uint64_t syscalls = b.syscalls + LinuxMonotonicClock::reads() + timer_syscalls_;
     std::fprintf(f, "{\"node\": \"plant_node\", \"mode\": \"%s\", \"interface\": \"%s\", \"ended_by\": \"%s\","
-                 " \"state_format\": \"%s\",\n",
+                 " \"state_format\": \"%s\", \"state_source\": \"%s\",\n",
                  options_.lockstep ? "lockstep" : "realtime", options_.interface_name.c_str(), ended_by_,
-                 options_.fd_state ? "fd" : "classic");
+                 options_.fd_state ? "fd" : "classic", on_estimate() ? "estimator" : "truth");
+    if (on_estimate()) {
+      std::fprintf(f, " \"sensor_messages\": {\"raw_imu_sent\": %llu, \"mocap_pose_sent\": %llu,"
+                   " \"mocap_pose_with_invalid_fields\": %llu, \"raw_imu_frame_worst_case_us\": %.2f,"
+                   " \"mocap_pose_frame_worst_case_us\": %.2f},\n",
+                   static_cast<unsigned long long>(states_sent_), static_cast<unsigned long long>(poses_sent_),
+                   static_cast<unsigned long long>(poses_with_invalid_fields_),
+                   fc::protocol::fd_extended_frame_worst_case_us(fc::protocol::kRawImuFrameLength,
+                                                                 fc::protocol::kSilNominalBitRateBps,
+                                                                 fc::protocol::kSilFdDataBitRateBps),
+                   fc::protocol::fd_extended_frame_worst_case_us(fc::protocol::kMocapPoseFrameLength,
+                                                                 fc::protocol::kSilNominalBitRateBps,
+                                                                 fc::protocol::kSilFdDataBitRateBps));
+    }
     std::fprintf(f, " \"ticks\": %llu, \"hold_ticks\": %llu, \"flight_ticks\": %llu, \"flight_s\": %.3f,\n",
                  static_cast<unsigned long long>(ticks_), static_cast<unsigned long long>(release_tick_),
                  static_cast<unsigned long long>(flight_tick_), flight_sim_s);
@@ -450,6 +526,8 @@ class PlantNode {
   DecodeCounters dec_{};
 
   std::uint8_t state_tid_ = 0;
+  std::uint8_t pose_tid_ = 0;
+  std::uint64_t poses_sent_ = 0, poses_with_invalid_fields_ = 0;
   std::uint8_t tick_first_tid_ = 0;
   std::uint64_t state_retransmissions_ = 0;
   bool held_ = true, ever_commanded_ = false, esc_stopped_ = false;

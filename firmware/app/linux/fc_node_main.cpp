@@ -62,6 +62,7 @@
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "firmware/app/linux/controller_log_writer.hpp"
+#include "firmware/app/linux/state_input.hpp"
 #include "firmware/app/linux/state_link.hpp"
 #include "hal/linux/batch_scheduling.hpp"
 #include "hal/linux/command_line.hpp"
@@ -76,7 +77,8 @@ using fc::app::ArmingStateMachine;
 using fc::hal::linux_host::LinuxMonotonicClock;
 using fc::hal::linux_host::SocketCanBus;
 using fc::app::linux_node::StateFormat;
-using fc::app::linux_node::StateLink;
+using fc::app::linux_node::StateInput;
+using fc::app::linux_node::StateSource;
 using fc::protocol::CanAnyFrame;
 using fc::protocol::CanFrame;
 
@@ -94,12 +96,15 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
   bool flight_config = false;  ///< --config flight: FlightControllerConfig::flight()
   StateFormat state_format = StateFormat::kFd;
   std::uint32_t transfer_id_timeout_us = 16'000;
+  StateSource state_source = StateSource::kTruth;  ///< estimator: estimator_state_source.hpp
+  double estimator_latency_ms = 5.0;
 };
 
 void usage() {
   std::puts("usage: fc_node [--interface vcan0] [--mode lockstep|realtime] [--duration S]\n"
             "               [--precision float|double] [--state-format fd|classic]\n"
-            "               [--transfer-id-timeout-ms MS] [--config paper|flight] [--out DIR]");
+            "               [--transfer-id-timeout-ms MS] [--config paper|flight] [--out DIR]\n"
+            "               [--state-source truth|estimator] [--estimator-latency-ms MS]");
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -116,6 +121,12 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (name == "--config") {
       if (v != "paper" && v != "flight") return false;
       o.flight_config = v == "flight";
+    } else if (name == "--state-source") {
+      if (v != "truth" && v != "estimator") return false;
+      o.state_source = v == "truth" ? StateSource::kTruth : StateSource::kEstimator;
+    } else if (name == "--estimator-latency-ms") {
+      if (!to_long(v, 0, 32, ms)) return false;
+      o.estimator_latency_ms = static_cast<double>(ms);
     } else if (name == "--transfer-id-timeout-ms") {
       if (!to_long(v, 1, 3'600'000, ms)) return false;
       o.transfer_id_timeout_us = static_cast<std::uint32_t>(ms) * 1000U;
@@ -160,17 +171,17 @@ class FcNode {
   // protocol's 1 ms.
   explicit FcNode(const Options& o)
       : options_(o),
-        link_(o.state_format,
+        link_(o.state_source, o.state_format,
               o.lockstep ? static_cast<std::uint32_t>(ArmingStateMachine::kStateTimeoutUs)
                          : fc::protocol::VehicleStateReceiverConfig{}.transfer_timeout_us,
-              o.transfer_id_timeout_us) {}
+              o.transfer_id_timeout_us, o.estimator_latency_ms) {}
 
   int run() {
-    const fc::protocol::AcceptanceFilter filter = link_.filter();
+    const auto filters = link_.filters();
     fc::hal::linux_host::SocketCanOptions so;
     so.interface_name = options_.interface_name.c_str();
-    so.filters = &filter;
-    so.filter_count = 1;
+    so.filters = filters.data();
+    so.filter_count = link_.filter_count();
     so.fd_frames = link_.needs_fd_frames();
     if (!bus_.open(so)) {
       std::fprintf(stderr, "fc_node: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
@@ -189,7 +200,7 @@ class FcNode {
         options_.flight_config ? fc::FlightControllerConfig<T>::flight() : fc::FlightControllerConfig<T>::paper();
     config.position_law = fc::PositionLawKind::kPpcNdicHdo;
     config.set_decay_rates(fc::FlightControllerConfig<T>::kFeasibleDecayRates);
-    if (controller_->configure(config) != fc::FlightController<T>::ConfigureResult::kOk) {
+    if (controller_->configure(config) != fc::FlightController<T>::ConfigureResult::kOk || !link_.configured()) {
       std::fprintf(stderr, "fc_node: controller rejected its configuration\n");
       return 1;
     }
@@ -237,6 +248,7 @@ class FcNode {
     if (a == ArmingState::kArmed) {
       if (!flying_) {
         controller_->reset();
+        link_.on_flight_start();
         flight_tick_ = 0;
         flying_ = true;
         ++flights_started_;
@@ -524,7 +536,7 @@ class FcNode {
   fc::ControllerLogRecord<T> log_scratch_{};
   fc::app::linux_node::ControllerLogWriter log_writer_;
   bool log_open_failed_ = false;
-  StateLink<T> link_;
+  StateInput<T> link_;
   fc::RotorCommand<float> last_command_{};
   ArmingStateMachine arming_{};
   const fc::HelixTrajectory<T> helix_{};
