@@ -5,7 +5,9 @@ add_executable(protocol_tests
   bus_load_test.cpp
   dronecan_id_test.cpp
   dsdl_bits_test.cpp
+  mocap_pose_test.cpp
   raw_command_test.cpp
+  raw_imu_test.cpp
   transfer_crc_test.cpp
   vehicle_state_fd_test.cpp
   vehicle_state_message_test.cpp
