@@ -47,3 +47,8 @@ set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 add_test(NAME sil_flight_config COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_flight_config.sh)
 set_tests_properties(sil_flight_config PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")
+# The SIL flies on the firmware's estimate from RawIMU and MocapPose over vcan, sample for
+# sample equal to its in-process twin through the same codecs; a NaN IMU trips the failsafe.
+add_test(NAME sil_estimator COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_estimator.sh)
+set_tests_properties(sil_estimator PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")

@@ -6,8 +6,8 @@
 // The IMU sample is the tick: each accepted RawIMU runs one filter update with the pose
 // fix received since the previous IMU sample (the plant sends a tick's pose before its
 // IMU), and its timestamp is the sample clock (as VehicleStateFD's sample time is with
-// --state-source truth). A repeated IMU sample (same timestamp, the plant's retransmission)
-// does not update the filter again. An IMU sample rejected only for an invalid value still
+// --state-source truth). A repeated IMU sample (same timestamp as the last one fused, the
+// plant's retransmission, however late) does not update the filter again. An IMU sample rejected only for an invalid value still
 // updates the filter, with the sample marked invalid (the filter holds its last good one
 // and counts it), and is reported like an invalid state sample so that lockstep ticks.
 //
@@ -46,6 +46,7 @@ struct EstimatorSourceCounters {
   std::uint32_t pose_superseded = 0;     ///< a newer fix arrived before an IMU sample used this one
   std::uint32_t pose_repeats_ignored = 0;///< a fix already fused sent again
   std::uint32_t flight_restarts = 0;
+  std::uint32_t imu_repeats_ignored = 0;  ///< a sample already fused sent again (retransmission)
 };
 
 template <typename T>
@@ -73,10 +74,10 @@ class EstimatorStateSource {
       return false;
     }
     if (imu_rx_.accept(frame, receive_time_us)) {
-      if (!imu_rx_.latest_is_repeat()) update(imu_rx_.latest_sample(), imu_rx_.latest_timestamp_us());
+      if (!already_updated(imu_rx_.latest_timestamp_us())) update(imu_rx_.latest_sample(), imu_rx_.latest_timestamp_us());
       return true;
     }
-    if (imu_rx_.latest_invalid_sample().present) {
+    if (imu_rx_.latest_invalid_sample().present && !already_updated(imu_rx_.latest_invalid_sample().timestamp_us)) {
       fc::ImuSample<T> bad{};  // valid = false: the filter holds its last good sample
       update(bad, imu_rx_.latest_invalid_sample().timestamp_us);
       invalid_imu_ = true;
@@ -132,11 +133,13 @@ class EstimatorStateSource {
                  " \"estimator\": {\"imu_accepted\": %u, \"imu_from_float16\": %u, \"poses_accepted\": %u,"
                  " \"filter_updates\": %u, \"invalid_imu_updates\": %u, \"fixes_fused\": %u, \"pose_from_future\": %u,"
                  " \"pose_too_old\": %u, \"pose_superseded\": %u, \"pose_repeats_ignored\": %u, \"flight_restarts\": %u,"
+                 " \"imu_repeats_ignored\": %u,"
                  " \"pose_latency_ticks\": %zu, \"filter\": {\"imu_invalid\": %u, \"imu_saturated\": %u,"
                  " \"pose_invalid\": %u, \"position_gated\": %u, \"attitude_gated\": %u, \"position_resets\": %u,"
                  " \"attitude_resets\": %u, \"fixes_used\": %u}}",
                  i.accepted, i.from_float16, p.accepted, e.filter_updates, e.invalid_imu_updates, e.fixes_fused,
                  e.pose_from_future, e.pose_too_old, e.pose_superseded, e.pose_repeats_ignored, e.flight_restarts,
+                 e.imu_repeats_ignored,
                  filter_.params().pose_latency_ticks, fc.imu_invalid, fc.imu_saturated, fc.pose_invalid,
                  fc.position_gated, fc.attitude_gated, fc.position_resets, fc.attitude_resets, fc.fixes_used);
   }
@@ -159,7 +162,18 @@ class EstimatorStateSource {
     pending_ = true;
   }
 
+  // The plant's retransmission of a sample (same timestamp, new transfer ID) after its wait
+  // for our command: the filter already has it. Judged by the timestamp alone, whatever the
+  // time between the copies (the receiver's repeat flag holds only inside its window).
+  bool already_updated(std::uint64_t imu_time_us) {
+    if (!updated_any_ || imu_time_us != last_update_time_us_) return false;
+    ++counters_.imu_repeats_ignored;
+    return true;
+  }
+
   void update(const fc::ImuSample<T>& imu, std::uint64_t imu_time_us) {
+    updated_any_ = true;
+    last_update_time_us_ = imu_time_us;
     fc::PoseFix<T> fix{};  // valid = false: no fix this tick
     if (pending_) {
       constexpr std::uint64_t kMaxAgeUs = 1000U * Filter::kMaxDelayTicks;
@@ -203,6 +217,8 @@ class EstimatorStateSource {
   std::uint64_t fused_capture_time_us_ = 0;
   bool fused_any_fix_ = false;
   bool invalid_imu_ = false;
+  bool updated_any_ = false;
+  std::uint64_t last_update_time_us_ = 0;
   EstimatorSourceCounters counters_{};
 };
 
