@@ -15,7 +15,9 @@
 
 #include <cstdint>
 
+#include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
 
 namespace fc::protocol {
@@ -111,6 +113,51 @@ constexpr double sil_fd_bus_load_pct(double data_bit_rate_bps) {
   const double state_us =
       fd_extended_frame_worst_case_us(kVehicleStateFdLength, kSilNominalBitRateBps, data_bit_rate_bps);
   return (raw_command_us + state_us) / kSilTickUs * 100.0;
+}
+
+// --- The sensor messages of --state-source estimator -----------------------------------
+// Classic CAN: a transfer of more than 7 payload bytes is split into frames of 7 data bytes
+// + tail byte, the first starting with the 2-byte transfer CRC (docs/can-protocol.md,
+// "Tail byte"): ceil((n + 2) / 7) frames, all DLC 8 but the last.
+
+constexpr std::uint32_t classic_transfer_frame_count(std::uint32_t payload_bytes) {
+  return payload_bytes <= 7U ? 1U : (payload_bytes + 2U + 6U) / 7U;
+}
+
+/// Worst-case bit times of the whole classic transfer (every frame, stuffing, intermission).
+constexpr std::uint32_t classic_transfer_worst_case_bits(std::uint32_t payload_bytes) {
+  if (payload_bytes <= 7U) return extended_frame_worst_case_bits(payload_bytes + 1U);
+  const std::uint32_t bytes = payload_bytes + 2U;  // with the transfer CRC
+  const std::uint32_t frames = classic_transfer_frame_count(payload_bytes);
+  const std::uint32_t last_data = bytes - 7U * (frames - 1U);
+  return (frames - 1U) * extended_frame_worst_case_bits(8U) + extended_frame_worst_case_bits(last_data + 1U);
+}
+
+/// RawIMU on classic CAN: the tail array optimisation applies (no length prefix), so the
+/// payload is the 47 fixed bytes and 2 bytes per covariance entry.
+constexpr std::uint32_t raw_imu_classic_payload_bytes(std::uint32_t covariance_entries) {
+  return static_cast<std::uint32_t>(kRawImuFixedPayloadBits / 8U) + 2U * covariance_entries;
+}
+
+inline constexpr double kSilPoseRateHz = 100.0;
+
+/// SIL tick with --state-source estimator, CAN FD: one classic RawCommand, one 64-byte
+/// RawIMU frame and, on a mocap frame's tick (`with_pose`), one 48-byte MocapPose frame;
+/// worst-case microseconds per 1 ms tick in percent.
+constexpr double sil_estimator_tick_load_pct(double data_bit_rate_bps, bool with_pose) {
+  const double raw_command_us =
+      1.0e6 * static_cast<double>(extended_frame_worst_case_bits(kRawCommandDlc)) / kSilNominalBitRateBps;
+  const double imu_us = fd_extended_frame_worst_case_us(kRawImuFrameLength, kSilNominalBitRateBps, data_bit_rate_bps);
+  const double pose_us =
+      fd_extended_frame_worst_case_us(kMocapPoseFrameLength, kSilNominalBitRateBps, data_bit_rate_bps);
+  return (raw_command_us + imu_us + (with_pose ? pose_us : 0.0)) / kSilTickUs * 100.0;
+}
+
+/// The same averaged over ticks: the pose frame on kSilPoseRateHz / 1000 of them.
+constexpr double sil_estimator_average_load_pct(double data_bit_rate_bps) {
+  const double share = kSilPoseRateHz * kSilTickUs * 1.0e-6;
+  return (1.0 - share) * sil_estimator_tick_load_pct(data_bit_rate_bps, false) +
+         share * sil_estimator_tick_load_pct(data_bit_rate_bps, true);
 }
 
 }  // namespace fc::protocol

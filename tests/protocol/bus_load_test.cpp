@@ -152,5 +152,49 @@ TEST(BusLoadFd, SilTickFitsTheSeventyPercentBudget) {
   EXPECT_GT(sil_fd_bus_load_pct(1.0e6), 70.0);
 }
 
+// The two sensor messages of --state-source estimator (docs/can-protocol.md, bus-load
+// table), each number derived by hand from the frame formulas above.
+TEST(BusLoadSensors, FdFramesOfRawImuAndMocapPose) {
+  // 48 bytes: dynamic stuff floor((36 + 5 + 384 - 1) / 4) = 106, 98 of them in the data
+  // phase; data bits 5 + 384 + 98 + 4 + 21 + 7 = 519.
+  EXPECT_EQ(fd_extended_frame_worst_case_data_bits(48), 519U);
+  EXPECT_NEAR(fd_extended_frame_worst_case_us(kMocapPoseFrameLength, 1.0e6, 4.0e6), 57.0 + 519.0 / 4.0, 1e-9);
+  EXPECT_NEAR(fd_extended_frame_worst_case_us(kRawImuFrameLength, 1.0e6, 4.0e6), 226.75, 1e-9);
+  // Worst tick at 4 Mbit/s: 160 + 226.75 + 186.75 = 573.5 us; on the other nine ticks of ten
+  // 386.75 us; average 405.425 us.
+  EXPECT_NEAR(sil_estimator_tick_load_pct(4.0e6, true), 57.35, 1e-9);
+  EXPECT_NEAR(sil_estimator_tick_load_pct(4.0e6, false), 38.675, 1e-9);
+  EXPECT_NEAR(sil_estimator_average_load_pct(4.0e6), 40.5425, 1e-9);
+  EXPECT_LE(sil_estimator_tick_load_pct(4.0e6, true), 70.0);
+  EXPECT_LE(sil_estimator_tick_load_pct(5.0e6, true), 70.0);
+  EXPECT_LE(sil_estimator_tick_load_pct(8.0e6, true), 70.0);
+  // At 2 Mbit/s a pose tick is over the budget (160 + 396.5 + 316.5 = 873 us), the average is not.
+  EXPECT_NEAR(sil_estimator_tick_load_pct(2.0e6, true), 87.3, 1e-9);
+  EXPECT_GT(sil_estimator_tick_load_pct(2.0e6, true), 70.0);
+  EXPECT_LT(sil_estimator_average_load_pct(2.0e6), 70.0);
+  // Without bit-rate switching it does not fit: 160 + 736 = 896 us, with the pose + 576 us.
+  EXPECT_NEAR(sil_estimator_tick_load_pct(1.0e6, false), 89.6, 1e-9);
+  EXPECT_NEAR(sil_estimator_tick_load_pct(1.0e6, true), 147.2, 1e-9);
+}
+
+TEST(BusLoadSensors, ClassicTransfersOfRawImuAndMocapPose) {
+  // RawIMU classic, tail array optimisation: 47 + 2 x 6 = 59 payload bytes + CRC 2 = 61:
+  // 8 frames of DLC 8 and one of 5 data bytes + tail (DLC 6): 8 x 160 + (80 + 60) = 1420.
+  EXPECT_EQ(raw_imu_classic_payload_bytes(6), 59U);
+  EXPECT_EQ(classic_transfer_frame_count(59), 9U);
+  EXPECT_EQ(classic_transfer_worst_case_bits(59), 1420U);
+  // Without covariance: 47 + 2 = 49 = 7 full frames: 1120 bit times, still above 1 ms at 1 Mbit/s.
+  EXPECT_EQ(classic_transfer_frame_count(raw_imu_classic_payload_bytes(0)), 7U);
+  EXPECT_EQ(classic_transfer_worst_case_bits(raw_imu_classic_payload_bytes(0)), 1120U);
+  EXPECT_GT(classic_transfer_worst_case_bits(raw_imu_classic_payload_bytes(0)), 1000U);
+  // MocapPose classic: 35 + 2 = 37: 5 frames of DLC 8 and one of 2 + tail (DLC 3): 800 + 110.
+  EXPECT_EQ(classic_transfer_frame_count(kMocapPosePayloadBytes), 6U);
+  EXPECT_EQ(classic_transfer_worst_case_bits(kMocapPosePayloadBytes), 910U);
+  // The classic VehicleState's 19 bytes: 3 frames of DLC 8 (the existing 480 bit times).
+  EXPECT_EQ(classic_transfer_worst_case_bits(19), 480U);
+  // A single-frame transfer: RawCommand's 7 bytes.
+  EXPECT_EQ(classic_transfer_worst_case_bits(7), 160U);
+}
+
 }  // namespace
 }  // namespace fc::protocol
