@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/mocap_pose.hpp"
+#include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "hal/linux/command_line.hpp"
@@ -167,6 +169,49 @@ void fd_receiver_corpus(const fs::path& root) {
   std::printf("vehicle_state_fd_receiver: %d\n", w.count());
 }
 
+// RawIMU and MocapPose streams as the SIL's plant sends them (a pose before every tenth
+// IMU sample), with one damage per variant.
+void sensor_receivers_corpus(const fs::path& root) {
+  CorpusWriter w(root, "sensor_receivers");
+  for (int variant = 0; variant < 10; ++variant) {
+    std::string s;
+    s.push_back(0);  // default IMU config
+    s.push_back(0);  // default pose config
+    for (int k = 0; k < 12; ++k) {
+      const fc::VehicleState<double> state = helix_state(variant * 13 + k);
+      const auto t_us = static_cast<std::uint64_t>(1000 * (k + 1));
+      if (k % 10 == 0) {
+        fc::PoseFix<double> fix;
+        fix.position_m = state.position_m;
+        const double h = 0.5 * state.euler_rad[2];
+        fix.attitude_wxyz = {std::cos(h), 0.0, 0.0, std::sin(h)};
+        if (variant == 1) fix.attitude_wxyz[0] *= 1.1;  // not a unit quaternion
+        CanAnyFrame p;
+        encode_mocap_pose(fix, t_us - 5000U * (k > 0 ? 1U : 0U), static_cast<std::uint8_t>(k / 10), kPlantNodeId, p);
+        if (variant == 2) p.length = 64;
+        append_record(s, p, 10, fc::fuzz::kFdData);
+      }
+      fc::ImuSample<double> imu;
+      imu.gyro_rad_s = state.body_rate_rad_s;
+      imu.specific_force_m_s2 = {0.1 * state.velocity_m_s[0], 0.1 * state.velocity_m_s[1], -9.81};
+      imu.valid = !(variant == 3 && k == 4);
+      RawImuCovariance cov;
+      cov.diagonal = {2.4e-6, 2.4e-6, 2.4e-6, 4.7e-4, 4.7e-4, 4.7e-4};
+      const double interval = variant == 4 ? 0.0 : 0.001;  // 4: the float16 fallback
+      std::uint64_t stamp = t_us;
+      if (variant == 5 && k == 6) stamp = t_us - 3000;  // timestamp backwards
+      if (variant == 6 && k == 6) stamp = t_us - 1000;  // a repeated sample
+      CanAnyFrame f;
+      encode_raw_imu(imu, stamp, interval, cov, static_cast<std::uint8_t>(variant == 7 && k == 5 ? 4 : k), kPlantNodeId, f);
+      if (variant == 8 && k == 3) f.fd = false;
+      if (variant == 9 && k == 3) f.data[47] = static_cast<std::uint8_t>(3U << 2U);  // covariance count 3
+      append_record(s, f, 990, fc::fuzz::kFdData);
+    }
+    w.add(s);
+  }
+  std::printf("sensor_receivers: %d\n", w.count());
+}
+
 std::string candump_line(double t, const CanAnyFrame& f, const char* iface = "vcan0") {
   char buf[256];
   int n = std::snprintf(buf, sizeof buf, "(%.6f) %s %08X#%s", t, iface, static_cast<unsigned>(f.id), f.fd ? "#1" : "");
@@ -274,6 +319,7 @@ int main(int argc, char** argv) {
   raw_command_corpus(root);
   classic_receiver_corpus(root);
   fd_receiver_corpus(root);
+  sensor_receivers_corpus(root);
   candump_corpus(root);
   command_line_corpus(root);
   flight_controller_corpus(root);
