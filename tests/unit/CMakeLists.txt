@@ -35,8 +35,9 @@ add_executable(estimation_tests
   inertial_navigation_filter_test.cpp
   inertial_sensor_models_test.cpp
   estimator_flight_test.cpp
+  estimator_state_source_test.cpp
 )
-target_link_libraries(estimation_tests PRIVATE fc_core sil_plant sil_experiment GTest::gtest_main fc_warnings)
+target_link_libraries(estimation_tests PRIVATE fc_core fc_protocol sil_plant sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(estimation_tests)
 
 # Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
