@@ -476,8 +476,17 @@ class PlantNode {
                  static_cast<unsigned long long>(state_send_failures_),
                  static_cast<unsigned long long>(states_with_invalid_fields_),
                  static_cast<unsigned long long>(invalid_states_injected_));
+    // With the sensors, the mean over the frames sent (RawIMU 64 bytes, MocapPose 48), so that
+    // run_sil's load from the node counters (frames x this) stays right without a recording.
+    const double imu_us = fc::protocol::fd_extended_frame_worst_case_us(
+        fc::protocol::kRawImuFrameLength, fc::protocol::kSilNominalBitRateBps, fc::protocol::kSilFdDataBitRateBps);
+    const double pose_us = fc::protocol::fd_extended_frame_worst_case_us(
+        fc::protocol::kMocapPoseFrameLength, fc::protocol::kSilNominalBitRateBps, fc::protocol::kSilFdDataBitRateBps);
+    const double sensor_frames = static_cast<double>(std::max<std::uint64_t>(states_sent_ + poses_sent_, 1));
     std::fprintf(f, " \"state_frame_worst_case_us\": %.2f,\n",
-                 options_.fd_state ? fc::protocol::fd_extended_frame_worst_case_us(fc::protocol::kVehicleStateFdLength,
+                 on_estimate() ? (static_cast<double>(states_sent_) * imu_us + static_cast<double>(poses_sent_) * pose_us) /
+                                     sensor_frames
+                 : options_.fd_state ? fc::protocol::fd_extended_frame_worst_case_us(fc::protocol::kVehicleStateFdLength,
                                                                                    fc::protocol::kSilNominalBitRateBps, fc::protocol::kSilFdDataBitRateBps)
                                    : static_cast<double>(fc::protocol::extended_frame_worst_case_bits(8)) * 1e6 / fc::protocol::kSilNominalBitRateBps);
     std::fprintf(f, " \"commands\": {\"ok\": %llu, \"late\": %llu, \"wait_timeouts\": %llu, \"not_extended\": %llu,"
