@@ -13,6 +13,7 @@
 //   - the float and the double receiver take the same decisions (same counters);
 //   - MocapPose round trip: re-encoding an accepted fix with its capture time and transfer
 //     ID gives a frame a fresh receiver decodes to the same values, bit for bit.
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -23,9 +24,24 @@
 namespace {
 using namespace fc::protocol;
 
+// Counters: all uint32, no padding. Samples are compared field by field (their bool leaves
+// padding that memcmp would read).
 template <typename C>
 bool same(const C& a, const C& b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
+}
+template <typename T, std::size_t N>
+bool same_values(const std::array<T, N>& a, const std::array<T, N>& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(T) * N) == 0;
+}
+template <typename T>
+bool same_sample(const fc::ImuSample<T>& a, const fc::ImuSample<T>& b) {
+  return same_values(a.gyro_rad_s, b.gyro_rad_s) && same_values(a.specific_force_m_s2, b.specific_force_m_s2) &&
+         a.valid == b.valid;
+}
+template <typename T>
+bool same_fix(const fc::PoseFix<T>& a, const fc::PoseFix<T>& b) {
+  return same_values(a.position_m, b.position_m) && same_values(a.attitude_wxyz, b.attitude_wxyz) && a.valid == b.valid;
 }
 
 template <typename T>
@@ -51,7 +67,7 @@ bool feed_imu(BasicRawImuReceiver<T>& rx, const CanAnyFrame& frame, std::uint64_
     }
   } else {
     FUZZ_CHECK(c.accepted == cb.accepted);
-    FUZZ_CHECK(same(before, rx.latest_sample()) && stamp == rx.latest_timestamp_us() &&
+    FUZZ_CHECK(same_sample(before, rx.latest_sample()) && stamp == rx.latest_timestamp_us() &&
                received == rx.latest_receive_time_us() && tid == rx.latest_transfer_id() && had == rx.has_sample());
   }
   return accepted;
@@ -83,7 +99,7 @@ bool feed_pose(BasicMocapPoseReceiver<T>& rx, const CanAnyFrame& frame, std::uin
     FUZZ_CHECK(std::fabs(n2 - 1.0) <= 1.001e-3);
   } else {
     FUZZ_CHECK(c.accepted == cb.accepted);
-    FUZZ_CHECK(same(before, rx.latest_fix()) && stamp == rx.latest_capture_time_us() &&
+    FUZZ_CHECK(same_fix(before, rx.latest_fix()) && stamp == rx.latest_capture_time_us() &&
                received == rx.latest_receive_time_us() && tid == rx.latest_transfer_id() && had == rx.has_fix());
   }
   return accepted;
@@ -97,7 +113,7 @@ void check_pose_round_trip(const BasicMocapPoseReceiver<double>& rx) {
   FUZZ_CHECK(report.invalid_field_mask == 0 && !report.capture_time_clamped);
   BasicMocapPoseReceiver<double> fresh;
   FUZZ_CHECK(fresh.accept(again, 0));
-  FUZZ_CHECK(same(fresh.latest_fix(), rx.latest_fix()) && fresh.latest_capture_time_us() == rx.latest_capture_time_us());
+  FUZZ_CHECK(same_fix(fresh.latest_fix(), rx.latest_fix()) && fresh.latest_capture_time_us() == rx.latest_capture_time_us());
 }
 
 }  // namespace
