@@ -35,6 +35,9 @@ constexpr std::string_view position_law_name(PositionLawKind kind) {
 enum class PositionObserverFeed {
   kSetpoint,        ///< the limited acceleration the position loop asked for (the paper's reading)
   kMeasuredThrust,  ///< the lift the (lagged, clipped) rotors produce along the measured attitude
+  /// the lift the clipped rotors produce along the attitude the command filter asks for:
+  /// the position observers no longer see the attitude loop's lag (docs/derivation.md 21.7)
+  kCommandedAttitude,
 };
 
 /// Where the attitude law takes the attitude-error rate from.
@@ -110,6 +113,10 @@ struct FlightControllerConfig {
   /// the decimation filter of the 1 kHz -> 200 Hz step, so white velocity noise is not
   /// aliased into the 200 Hz loop at full power (docs/derivation.md 21.6).
   bool average_velocity_over_position_period = false;
+  /// > 0 on an axis: the position law cancels the HDO's estimate this far ahead (the
+  /// harmonic pair rotated by w lead, the constant held), so the disturbance is cancelled
+  /// when the command reaches the vehicle, not when it leaves the law (derivation 21.7).
+  Vec3<T> hdo_feedforward_lead_s = Vec3<T>::Zero();
 
   /// The paper's configuration (Tables, pole placement, the project's feasible decay rates
   /// are NOT applied: set_decay_rates() chooses the envelope).
@@ -117,6 +124,9 @@ struct FlightControllerConfig {
   /// The flight configuration (docs/derivation.md section 21): the same four laws, made to
   /// survive sensing noise, rotor lag, model error and faults.
   static FlightControllerConfig flight();
+  /// flight() with the position observers fed the commanded attitude and the HDO's
+  /// estimate applied one command-filter delay ahead (docs/derivation.md 21.7).
+  static FlightControllerConfig flight_decoupled();
 
   /// The paper's decay rates h (infeasible from the paper's initial state, see
   /// docs/derivation.md "Envelope feasibility").
@@ -159,6 +169,18 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   // 200 realistic draws (seed 7): envelope held 24 -> 57, window p50 12.6 -> 10.0 mm,
   // p95 18.4 -> 16.6 mm, tumbles 10 -> 11 (docs/derivation.md 21.6).
   c.average_velocity_over_position_period = true;
+  return c;
+}
+
+template <typename T>
+FlightControllerConfig<T> FlightControllerConfig<T>::flight_decoupled() {
+  FlightControllerConfig c = flight();
+  c.position_observer_feed = PositionObserverFeed::kCommandedAttitude;
+  // The command filter (critically damped, w_n) delays a ramp by 2 zeta / w_n (0.05 s at
+  // 40 rad/s): the tilt, and with it the horizontal force, arrives that much later. Lift
+  // acts on z without the filter, so z gets no lead.
+  const T filter_delay_s = T(2) * c.command_filter.damping_ratio / c.command_filter.natural_frequency_rad_s;
+  c.hdo_feedforward_lead_s = Vec3<T>(filter_delay_s, filter_delay_s, T(0));
   return c;
 }
 

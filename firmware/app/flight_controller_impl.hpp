@@ -85,7 +85,8 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
 
   using Hdo = HarmonicDisturbanceObserver<T>;
   if (hdo_.configure({c.hdo_pole_rad_s, c.hdo_frequency_rad_s, v.mass_kg, c.hdo_constant_mode,
-                      c.observer_max_step_s}) != Hdo::ConfigureResult::kOk) {
+                      c.observer_max_step_s}) != Hdo::ConfigureResult::kOk ||
+      !hdo_.set_feedforward_lead(c.hdo_feedforward_lead_s)) {
     return ConfigureResult::kBadObserver;
   }
   using Eso = ExtendedStateObserver<T>;
@@ -214,7 +215,9 @@ Vec3<T> FlightController<T>::position_disturbance_accel() const {
     case PositionLawKind::kBndic: return Vec3<T>::Zero();
     case PositionLawKind::kNdicEso: return eso_.disturbance_acceleration_m_s2();
     case PositionLawKind::kNdicHdo:
-    case PositionLawKind::kPpcNdicHdo: return hdo_.disturbance_acceleration_m_s2();
+    case PositionLawKind::kPpcNdicHdo:
+      // Zero lead is the paper's estimate exactly (cos 0 = 1, sin 0 = 0).
+      return hdo_.disturbance_acceleration_ahead_m_s2();
   }
   return Vec3<T>::Zero();
 }
@@ -245,7 +248,7 @@ void FlightController<T>::position_tick(std::uint64_t tick, const VehicleState<T
   if (!hdo_.initialized()) hdo_.initialize(error_rate);
   if (!eso_.initialized()) eso_.initialize(error_rate);
 
-  const bool measured_feed = config_.position_observer_feed == PositionObserverFeed::kMeasuredThrust;
+  const bool measured_feed = config_.position_observer_feed != PositionObserverFeed::kSetpoint;
   if (measured_feed) {
     // The observers advance over the interval that just ended, with what the vehicle did
     // over it (the attitude loop's thrust window), from the previous tick's measurement:
@@ -423,14 +426,16 @@ RotorCommand<T> FlightController<T>::attitude_tick(std::uint64_t tick, const Veh
     rotor_speed_estimate_ += blend * (mixed.rotor_speed_rad_s - rotor_speed_estimate_);
     mixer_.forward(rotor_speed_estimate_, produced_lift_N, produced_torque_N_m);
   }
-  if (config_.position_observer_feed == PositionObserverFeed::kMeasuredThrust) {
-    // f = -(Y_L / m) b3 + g e_z: the lift along the MEASURED body z axis (z down).
-    const T s_phi = math::sin(euler[0]);
-    const T c_phi = math::cos(euler[0]);
-    const T s_theta = math::sin(euler[1]);
-    const T c_theta = math::cos(euler[1]);
-    const T s_psi = math::sin(euler[2]);
-    const T c_psi = math::cos(euler[2]);
+  if (config_.position_observer_feed != PositionObserverFeed::kSetpoint) {
+    // f = -(Y_L / m) b3 + g e_z: the lift along the measured body z axis (z down), or along
+    // the one the command filter asks the attitude loop for (derivation 21.7).
+    const Vec3<T>& att = config_.position_observer_feed == PositionObserverFeed::kMeasuredThrust ? euler : cmd.angle_rad;
+    const T s_phi = math::sin(att[0]);
+    const T c_phi = math::cos(att[0]);
+    const T s_theta = math::sin(att[1]);
+    const T c_theta = math::cos(att[1]);
+    const T s_psi = math::sin(att[2]);
+    const T c_psi = math::cos(att[2]);
     const Vec3<T> body_z(c_phi * s_theta * c_psi + s_phi * s_psi, c_phi * s_theta * s_psi - s_phi * c_psi,
                          c_phi * c_theta);
     thrust_accel_sum_ += -(produced_lift_N / config_.vehicle.mass_kg) * body_z +

@@ -75,6 +75,8 @@ class HarmonicDisturbanceObserver {
     if (gate_result == GateResult::kInvalidJumpGate) return ConfigureResult::kInvalidJumpGate;
     gate_ = gate;
     params_ = params;
+    lead_cos_.setOnes();  // a new frequency invalidates the lead's rotation
+    lead_sin_.setZero();
     const T p = params.pole_rad_s;
     for (int i = 0; i < 3; ++i) {
       const T w = params.disturbance_frequency_rad_s[i];
@@ -139,6 +141,29 @@ class HarmonicDisturbanceObserver {
   Vec3<T> disturbance_force_N() const { return params_.mass_kg * estimate_m_s2_; }
   /// F_d_hat / m [m/s^2], what the control laws subtract.
   const Vec3<T>& disturbance_acceleration_m_s2() const { return estimate_m_s2_; }
+  /// Sets how far ahead disturbance_acceleration_ahead_m_s2() looks, per axis [s]; the
+  /// rotation by w lead is computed here, once, not on the tick. Refused (false, lead
+  /// unchanged) unless every entry is finite and in [0, kMaxFeedforwardLead_s].
+  bool set_feedforward_lead(const Vec3<T>& lead_s) {
+    for (int i = 0; i < 3; ++i) {
+      if (!(lead_s[i] >= T(0) && lead_s[i] <= kMaxFeedforwardLead_s)) return false;
+    }
+    for (int i = 0; i < 3; ++i) {
+      const T angle_rad = math::wrap_pi(params_.disturbance_frequency_rad_s[i] * lead_s[i]);
+      lead_cos_[i] = math::cos(angle_rad);
+      lead_sin_[i] = math::sin(angle_rad);
+    }
+    return true;
+  }
+  /// Longer leads than this predict a harmonic whose phase the observer does not know well
+  /// enough (the estimate lags the truth by ~3/p): a quarter second is ample for the
+  /// command filter's 50 ms.
+  static constexpr T kMaxFeedforwardLead_s = T(0.25);
+  /// The estimate lead ahead (set_feedforward_lead): the harmonic pair of Assumption 1
+  /// advanced exactly, z2(t + d) = z2 cos(w d) + z3 sin(w d), the constant held [m/s^2].
+  Vec3<T> disturbance_acceleration_ahead_m_s2() const {
+    return z4_ + z2_.cwiseProduct(lead_cos_) + z3_.cwiseProduct(lead_sin_);
+  }
   /// z2, the harmonic part of the estimate [m/s^2].
   const Vec3<T>& harmonic_disturbance_acceleration_m_s2() const { return z2_; }
   /// z4, the constant part (zero in the paper mode) [m/s^2].
@@ -225,6 +250,8 @@ class HarmonicDisturbanceObserver {
   Vec3<T> z3_ = Vec3<T>::Zero();
   Vec3<T> z4_ = Vec3<T>::Zero();
   Vec3<T> estimate_m_s2_ = Vec3<T>::Zero();
+  Vec3<T> lead_cos_ = Vec3<T>::Ones();   ///< cos(w lead): no lead until set_feedforward_lead()
+  Vec3<T> lead_sin_ = Vec3<T>::Zero();
   T last_step_s_ = T(0);
   bool initialized_ = false;
 };

@@ -39,8 +39,8 @@ bool parse_controllers(std::string_view v, std::vector<fc::PositionLawKind>& out
 bool parse_configs(std::string_view v, std::vector<ControllerProfile>& out) {
   out.clear();
   for (const std::string& name : split(v, ',')) {
-    if (name != "paper" && name != "flight") return false;
-    const ControllerProfile p = name == "paper" ? ControllerProfile::kPaper : ControllerProfile::kFlight;
+    ControllerProfile p = ControllerProfile::kPaper;
+    if (!parse_profile_name(name, p)) return false;
     if (std::find(out.begin(), out.end(), p) != out.end()) return false;
     out.push_back(p);
   }
@@ -101,7 +101,7 @@ bool take(CampaignOptions& o, std::string_view name, std::string_view value) {
 void print_campaign_usage() {
   std::puts(
       "usage: campaign --runs N --seed S [--profile realistic|ideal]\n"
-      "                [--controllers bndic,ndic-eso,ndic-hdo,ppc-ndic-hdo] [--configs paper,flight]\n"
+      "                [--controllers bndic,ndic-eso,ndic-hdo,ppc-ndic-hdo] [--configs paper,flight,flight-decoupled]\n"
       "                [--precision float|double] [--state-source truth|estimator]\n"
       "                [--jobs J] [--duration S] [--out DIR]\n"
       "                [--shard K/N]          fly the K-th (1..N) of N disjoint slices: DIR/shard_K_of_N.txt\n"

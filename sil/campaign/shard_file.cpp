@@ -113,8 +113,9 @@ bool parse_definition(std::istream& in, CampaignSpec& s) {
   s.configs.clear();
   std::istringstream ks(configs);
   for (std::string name; std::getline(ks, name, ',');) {
-    if (name != "paper" && name != "flight") return false;
-    s.configs.push_back(name == "flight" ? ControllerProfile::kFlight : ControllerProfile::kPaper);
+    ControllerProfile p = ControllerProfile::kPaper;
+    if (!parse_profile_name(name, p)) return false;
+    s.configs.push_back(p);
   }
   std::string shard_key;
   in >> shard_key >> s.shard.index >> s.shard.count;

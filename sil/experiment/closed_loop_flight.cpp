@@ -27,8 +27,9 @@ constexpr double kTick_s = 0.001;
 
 template <typename T>
 fc::FlightControllerConfig<T> controller_config(const FlightSpec& spec) {
-  fc::FlightControllerConfig<T> c = spec.profile == ControllerProfile::kFlight ? fc::FlightControllerConfig<T>::flight()
-                                                                               : fc::FlightControllerConfig<T>::paper();
+  fc::FlightControllerConfig<T> c = fc::FlightControllerConfig<T>::paper();
+  if (spec.profile == ControllerProfile::kFlight) c = fc::FlightControllerConfig<T>::flight();
+  if (spec.profile == ControllerProfile::kFlightDecoupled) c = fc::FlightControllerConfig<T>::flight_decoupled();
   c.position_law = spec.controller;
   c.set_decay_rates({from_host_double<T>(spec.decay_rates_1_s[0]), from_host_double<T>(spec.decay_rates_1_s[1]),
                      from_host_double<T>(spec.decay_rates_1_s[2])});

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "firmware/app/flight_controller_config.hpp"
 #include "firmware/guidance/reference_kind.hpp"
@@ -14,9 +15,11 @@ namespace sil {
 
 enum class Precision { kDouble, kFloat, kFixed };  ///< kFixed: Q31.32 (docs/fixed-point.md)
 enum class EnvelopeChoice { kPaper, kFeasible };
-/// Which configuration of the four laws flies: the paper's, or the flight configuration
-/// that survives sensing noise, rotor lag and model error (docs/derivation.md, section 21).
-enum class ControllerProfile { kPaper, kFlight };
+/// Which configuration of the four laws flies: the paper's, the flight configuration that
+/// survives sensing noise, rotor lag and model error (docs/derivation.md, section 21), or
+/// that configuration with the position observers decoupled from the attitude loop's lag
+/// (FlightControllerConfig::flight_decoupled(), section 21.7).
+enum class ControllerProfile { kPaper, kFlight, kFlightDecoupled };
 /// What the controller flies on: the sensing chain's state (the truth, or the truth through
 /// SensorModel's noisy-state profile), or the onboard estimator fed by the raw IMU and the
 /// motion-capture pose fix (docs/estimation.md).
@@ -26,7 +29,24 @@ inline const char* precision_name(Precision p) {
   return p == Precision::kDouble ? "double" : (p == Precision::kFloat ? "float" : "fixed");
 }
 inline const char* envelope_name(EnvelopeChoice e) { return e == EnvelopeChoice::kPaper ? "paper" : "feasible"; }
-inline const char* profile_name(ControllerProfile p) { return p == ControllerProfile::kPaper ? "paper" : "flight"; }
+inline const char* profile_name(ControllerProfile p) {
+  switch (p) {
+    case ControllerProfile::kPaper: return "paper";
+    case ControllerProfile::kFlight: return "flight";
+    case ControllerProfile::kFlightDecoupled: return "flight-decoupled";
+  }
+  return "paper";
+}
+/// The inverse of profile_name(); false (p unchanged) for any other name.
+inline bool parse_profile_name(std::string_view name, ControllerProfile& p) {
+  for (ControllerProfile k : {ControllerProfile::kPaper, ControllerProfile::kFlight, ControllerProfile::kFlightDecoupled}) {
+    if (name == profile_name(k)) {
+      p = k;
+      return true;
+    }
+  }
+  return false;
+}
 inline const char* state_source_name(StateSource s) { return s == StateSource::kTruth ? "truth" : "estimator"; }
 
 struct FlightSpec {

@@ -79,7 +79,7 @@ OptionResult apply_scenario_option_in_place(std::string_view name, std::string_v
 
 const char* scenario_option_usage() {
   return "  scenario (docs/plant-realism.md; every effect off by default = the paper's experiment):\n"
-         "    --config paper|flight          controller configuration (default paper)\n"
+         "    --config paper|flight|flight-decoupled  controller configuration (default paper)\n"
          "    --reference paper-helix|helix|lemniscate|hover|waypoints   (default paper-helix)\n"
          "    --sensor-profile ideal|mocap|harsh\n"
          "    --position-noise-m S  --velocity-noise-m-s S  --attitude-noise-deg S  --rate-noise-deg-s S\n"
@@ -120,8 +120,7 @@ OptionResult apply_scenario_option_in_place(std::string_view name, std::string_v
   if (name == "--reference") {
     ok = fc::parse_reference_kind(value, spec.reference);
   } else if (name == "--config") {
-    ok = value == "paper" || value == "flight";
-    if (ok) spec.profile = value == "paper" ? ControllerProfile::kPaper : ControllerProfile::kFlight;
+    ok = parse_profile_name(value, spec.profile);
   } else if (name == "--sensor-profile") {
     ok = sensor_profile_from_name(value, sensors);
   } else if (name == "--position-noise-m") {

@@ -12,6 +12,7 @@ add_executable(core_tests
   garbage_input_test.cpp
   harmonic_disturbance_observer_test.cpp
   hdo_constant_mode_test.cpp
+  hdo_feedforward_lead_test.cpp
   higher_order_sliding_mode_observer_test.cpp
   minimum_jerk_path_test.cpp
   ndi_attitude_law_test.cpp
