@@ -199,7 +199,7 @@ bool write_timing_json(const std::string& path, const CampaignSpec& spec, const 
 }
 
 void print_statistics_table(const CampaignResults& r) {
-  std::printf("%-13s %-7s %5s %7s %6s %8s %9s %9s %9s %9s %9s %8s\n", "controller", "config", "runs", "tumbles",
+  std::printf("%-13s %-16s %5s %7s %6s %8s %9s %9s %9s %9s %9s %8s\n", "controller", "config", "runs", "tumbles",
               "nonfin", "env_held", "win_p50", "win_p95", "win_max", "fin_p50", "fin_p95", "tilt_max");
   auto mm = [](const std::optional<Quantiles>& q, double Quantiles::*field) {
     return q ? q.value().*field * 1e3 : kNoValue;
@@ -207,7 +207,7 @@ void print_statistics_table(const CampaignResults& r) {
   for (std::size_t c = 0; c < r.spec.controllers.size(); ++c) {
     for (std::size_t k = 0; k < r.spec.configs.size(); ++k) {
       const ControllerStatistics s = statistics_for(r, c, k);
-      std::printf("%-13s %-7s %5zu %7zu %6zu %8zu %9.3g %9.3g %9.3g %9.3g %9.3g %8.3g\n", controller_name(r.spec, c),
+      std::printf("%-13s %-16s %5zu %7zu %6zu %8zu %9.3g %9.3g %9.3g %9.3g %9.3g %8.3g\n", controller_name(r.spec, c),
                   config_name(r.spec, k), s.runs, s.tumbles, s.non_finite, s.envelope_held,
                   mm(s.window_err_m, &Quantiles::p50), mm(s.window_err_m, &Quantiles::p95),
                   mm(s.window_err_m, &Quantiles::max), mm(s.final_window_err_m, &Quantiles::p50),
