@@ -7,6 +7,11 @@ add_subdirectory(protocol)
 add_subdirectory(hal_linux)
 add_subdirectory(integration)
 add_subdirectory(campaign)
+
+# The bit-exactness test's host side: the Q31.32 core's recorded helix flight, which
+# tools/target replays on the emulated FPU-less Cortex-M3 (emulated_fixed_replay).
+add_executable(fixed_replay_record target/fixed_replay_record.cpp)
+target_link_libraries(fixed_replay_record PRIVATE fc_core sil_plant fc_warnings)
 if(FC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
