@@ -21,6 +21,9 @@ RAM_LIMIT_BYTES = 16 * 1024
 STACK_LIMIT_BYTES = 4 * 1024
 TICK_INSN_LIMIT = 8400
 TRAJECTORY_MATCH_M = 1e-3
+# Issue 10: fixed point on the FPU-less core should cost at most a third of soft float.
+FIXED_SPEED_GOAL_RATIO = 1.0 / 3.0
+WINDOW_ERROR_LIMIT_M = 0.01
 CPU_HZ = 168e6
 TICK_PERIOD_S = 1e-3
 # Cycles per instruction assumed for the Cortex-M4 at 168 MHz running from flash with the
@@ -120,6 +123,154 @@ def double_precision_calls(elf, float_instantiations_only=False):
     return sorted(found)
 
 
+def parse_m3_flight(path):
+    """The FPU-less flight's log (tests/target/emulated_m3_flight.cpp): per profile."""
+    out = {"profiles": {}}
+    for line in open(path, encoding="ascii", errors="replace"):
+        p = line.split()
+        if len(p) < 2:
+            continue
+        if p[0] in ("stack_high_water_bytes", "done", "counter_overhead"):
+            out[p[0]] = int(p[1])
+            continue
+        if p[0] == "precision":
+            out["precision"] = p[1]
+            continue
+        prof = out["profiles"].setdefault(p[0], {"traj": {}})
+        key = p[1]
+        if key == "traj":
+            prof["traj"][int(p[2])] = [f64(x) for x in p[3:6]]
+        elif key == "insn_tick":
+            prof["insn_tick"] = {p[i]: int(p[i + 1]) for i in range(2, len(p) - 1, 2)}
+        elif key in ("max_abs_err_window_m", "rms_err_m"):
+            prof[key] = [f64(x) for x in p[2:5]]
+        elif key in ("envelope_violations", "finite", "fixed_overflow_count"):
+            prof[key] = int(p[2])
+        elif key in ("max_tilt_deg", "final_time_s"):
+            prof[key] = f64(p[2])
+    return out
+
+
+def parse_replay(path, marker):
+    """'<profile> <marker> ticks N hash H mismatches M ...' lines: per profile."""
+    out = {}
+    for line in open(path, encoding="ascii", errors="replace"):
+        p = line.split()
+        if len(p) > 2 and p[1] == marker:
+            fields = {p[i]: p[i + 1] for i in range(2, len(p) - 1, 2)}
+            out[p[0]] = {k: (v if k in ("hash", "first_diff") else int(v)) for k, v in fields.items()}
+    return out
+
+
+def fixed_point_section(d, fixed_elf, softfloat_elf):
+    """out/target/report.json's fixed_point section and its checks (issue 10)."""
+    fixed = parse_m3_flight(f"{d}/m3_fixed.log")
+    soft = parse_m3_flight(f"{d}/m3_softfloat.log")
+    host_replay = parse_replay(f"{d}/host_replay.log", "host_replay")
+    target_replay = parse_replay(f"{d}/m3_replay.log", "replay")
+    fpu = {img: json.load(open(f"{d}/fpu_check_{img}.json")) for img in ("emulated_fixed_flight", "emulated_fixed_replay")}
+    ops = {}
+    for line in open(f"{d}/m3_fixed_ops.log", encoding="ascii", errors="replace"):
+        p = line.split()
+        if len(p) == 3 and p[0] == "op":
+            ops[p[1]] = int(p[2])
+    stack = {img: {"tick_static_bytes": json.load(open(f"{d}/stack_{img}_tick.json"))["total_with_nesting_bytes"],
+                   "image_static_bytes": json.load(open(f"{d}/stack_{img}.json"))["total_with_nesting_bytes"]}
+             for img in ("emulated_fixed_flight", "emulated_softfloat_flight")}
+    stack["emulated_fixed_flight"]["image_high_water_bytes"] = fixed.get("stack_high_water_bytes")
+    stack["emulated_softfloat_flight"]["image_high_water_bytes"] = soft.get("stack_high_water_bytes")
+
+    def core_size(elf, scalar_pattern):
+        """Flash of the core's functions (name mentions FlightController/laws in this scalar)
+        and the controller object's static RAM: from the symbol table."""
+        text = subprocess.run(["arm-none-eabi-nm", "-S", "-C", "--size-sort", elf], check=True,
+                              capture_output=True, text=True).stdout
+        flash = ram = 0
+        for line in text.splitlines():
+            m = re.match(r"^[0-9a-f]+ ([0-9a-f]+) (\w) (.*)$", line)
+            if not m:
+                continue
+            size, kind, name = int(m.group(1), 16), m.group(2), m.group(3)
+            if kind in "tTwW" and re.search(scalar_pattern, name):
+                flash += size
+            if kind in "bBdD" and name.endswith("g_controller"):
+                ram += size
+        return flash, ram
+
+    fixed_flash, fixed_ram = core_size(fixed_elf, r"fc::math::Fixed<long long, 32>|fc::math::(sin|cos|sqrt|cbrt|exp|log|wrap_pi|atan2|asin|operator)")
+    soft_flash, soft_ram = core_size(softfloat_elf, r"<float>|__aeabi_f|__aeabi_[iul]+2f|sinf|cosf|sqrtf|cbrtf|expf|logf|atan2f|asinf|tanf|floorf|__ieee754_.*f$|__kernel_.*f$")
+    image_sizes = {}
+    for name, elf in (("emulated_fixed_flight", fixed_elf), ("emulated_softfloat_flight", softfloat_elf)):
+        sz = section_sizes(elf)
+        image_sizes[name] = {"flash_bytes": sum(sz.get(x, 0) for x in FLASH_SECTIONS),
+                             "ram_static_bytes": sum(sz.get(x, 0) for x in RAM_SECTIONS)}
+
+    profiles = {}
+    checks = []
+    for prof in ("paper", "flight"):
+        f, s = fixed["profiles"].get(prof, {}), soft["profiles"].get(prof, {})
+        host_csv = f"{d}/host_double_{prof}/ppc-ndic-hdo_double_feasible.csv"
+        diff_m, compared = trajectory_difference_m(f.get("traj", {}), host_csv)
+        f_worst = max(f["insn_tick"]["both_max"], f["insn_tick"]["attitude_only_max"])
+        s_worst = max(s["insn_tick"]["both_max"], s["insn_tick"]["attitude_only_max"])
+        hr, tr = host_replay.get(prof, {}), target_replay.get(prof, {})
+        profiles[prof] = {
+            "fixed": {k: v for k, v in f.items() if k != "traj"},
+            "float_soft": {k: v for k, v in s.items() if k != "traj"},
+            "worst_tick_insn_fixed": f_worst, "worst_tick_insn_float_soft": s_worst,
+            "fixed_over_float_soft": f_worst / s_worst,
+            "max_position_difference_to_host_double_m": diff_m, "samples_compared": compared,
+            "bit_exact": {"host": hr, "target": tr,
+                          "identical": bool(hr and tr and hr["hash"] == tr["hash"] and tr["mismatches"] == 0
+                                            and hr["mismatches"] == 0 and tr["ticks"] == hr["ticks"] == 30000)},
+        }
+        checks += [
+            (f"fixed point, {prof}: the emulated M3 flight ran 30 s, finite",
+             fixed.get("done") == 1 and f.get("finite") == 1 and abs(f.get("final_time_s", 0) - 30.0) < 1e-9),
+            (f"fixed point, {prof}: no envelope violation", f.get("envelope_violations") == 0),
+            (f"fixed point, {prof}: every axis < {WINDOW_ERROR_LIMIT_M} m in 18-22 s "
+             f"({', '.join(f'{1e3 * e:.2f}' for e in f.get('max_abs_err_window_m', []))} mm)",
+             all(e < WINDOW_ERROR_LIMIT_M for e in f.get("max_abs_err_window_m", [1.0]))),
+            (f"fixed point, {prof}: overflow counter {f.get('fixed_overflow_count')} (must be 0)", f.get("fixed_overflow_count") == 0),
+            (f"fixed point, {prof}: emulated M3 vs host double {diff_m * 1e3:.3f} mm < {TRAJECTORY_MATCH_M * 1e3:g} mm "
+             f"over {compared} samples", compared >= 3000 and diff_m < TRAJECTORY_MATCH_M),
+            (f"soft float, {prof}: the emulated M3 flight ran 30 s, finite, no envelope violation",
+             soft.get("done") == 1 and s.get("finite") == 1 and s.get("envelope_violations") == 0),
+            (f"bit-exact, {prof}: host hash {hr.get('hash')} == M3 hash {tr.get('hash')}, "
+             f"{tr.get('mismatches')} differing ticks of {tr.get('ticks')} (first: {tr.get('first_diff')})",
+             profiles[prof]["bit_exact"]["identical"]),
+        ]
+    worst_fixed = max(p["worst_tick_insn_fixed"] for p in profiles.values())
+    worst_soft = max(p["worst_tick_insn_float_soft"] for p in profiles.values())
+    section = {
+        "cpu": "cortex-m3 (-mcpu=cortex-m3 -mthumb -mfloat-abi=soft), emulated on qemu-system-arm -M netduinoplus2 -icount shift=0",
+        "controller": "ppc-ndic-hdo", "envelope": "feasible",
+        "profiles": profiles,
+        "worst_tick_insn_fixed": worst_fixed, "worst_tick_insn_float_soft": worst_soft,
+        "fixed_over_float_soft": worst_fixed / worst_soft,
+        "speed_goal_ratio": FIXED_SPEED_GOAL_RATIO, "speed_goal_met": worst_fixed <= FIXED_SPEED_GOAL_RATIO * worst_soft,
+        "insn_per_operation_fixed": ops,
+        "core_flash_bytes": {"fixed": fixed_flash, "float_soft": soft_flash},
+        "controller_static_ram_bytes": {"fixed": fixed_ram, "float_soft": soft_ram},
+        "image_sizes": image_sizes,
+        "stack": stack,
+        "fpu_free_check": {img: {"roots": v["roots"], "reachable_functions": v["reachable_functions"],
+                                 "violations": len(v["violations"])} for img, v in fpu.items()},
+    }
+    for img, v in fpu.items():
+        checks.append((f"no FPU instruction or soft-float routine reachable from the Q31.32 tick ({img}: "
+                       f"{v['reachable_functions']} functions)", v["clean"] and v["reachable_functions"] > 10))
+    for img, st in stack.items():
+        checks.append((f"{img}: static stack bound {st['image_static_bytes']} B >= measured high-water "
+                       f"{st['image_high_water_bytes']} B", st["image_high_water_bytes"] is not None
+                       and st["image_static_bytes"] >= st["image_high_water_bytes"]))
+    checks.append((f"fixed-point tick stack {stack['emulated_fixed_flight']['tick_static_bytes']} B <= {STACK_LIMIT_BYTES}",
+                   stack["emulated_fixed_flight"]["tick_static_bytes"] <= STACK_LIMIT_BYTES))
+    checks.append((f"fixed-point core flash {fixed_flash} B <= {FLASH_LIMIT_BYTES}, controller RAM {fixed_ram} B <= "
+                   f"{RAM_LIMIT_BYTES}", 0 < fixed_flash <= FLASH_LIMIT_BYTES and 0 < fixed_ram <= RAM_LIMIT_BYTES))
+    return section, checks
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--log", required=True)
@@ -128,6 +279,9 @@ def main():
     ap.add_argument("--emulated-elf", required=True)
     ap.add_argument("--flight-stack-json", required=True)
     ap.add_argument("--emulated-stack-json", required=True)
+    ap.add_argument("--m3-dir", help="the FPU-less Cortex-M3 outputs of tools/target (fixed_point section)")
+    ap.add_argument("--m3-fixed-elf")
+    ap.add_argument("--m3-softfloat-elf")
     ap.add_argument("--out", default="out/target/report.json")
     args = ap.parse_args()
 
@@ -183,6 +337,9 @@ def main():
         "double_precision_calls_from_float_core": helpers,
         "emulated_flight": emulated_flight,
     }
+    fixed_checks = []
+    if args.m3_dir:
+        report["fixed_point"], fixed_checks = fixed_point_section(args.m3_dir, args.m3_fixed_elf, args.m3_softfloat_elf)
     with open(args.out, "w") as f:
         json.dump(report, f, indent=1)
 
@@ -204,7 +361,7 @@ def main():
         (f"static stack bound {emulated_static} B >= measured high-water {log['stack_high_water_bytes']} B "
          "(emulated image)", emulated_static >= log["stack_high_water_bytes"]),
         ("no double-precision call from the float core (whole flight image; float instantiations of the emulated image)" + (f": {helpers}" if helpers else ""), not helpers),
-    ]
+    ] + fixed_checks
     failed = 0
     for name, ok in checks:
         print(("PASS " if ok else "FAIL ") + name)
@@ -212,6 +369,11 @@ def main():
     print(f"wrote {args.out}: tick_insn_max {tick_max}, with CAN work {tick_max + protocol_max} "
           f"({cpu_pct_1cpi:.2f} % of 1 ms at 168 MHz, 1 CPI; "
           f"{cpu_pct_1cpi * CPI_ASSUMED:.2f} % at CPI {CPI_ASSUMED})")
+    if "fixed_point" in report:
+        fp = report["fixed_point"]
+        print(f"fixed point on the FPU-less M3: worst tick {fp['worst_tick_insn_fixed']} instructions, soft float "
+              f"{fp['worst_tick_insn_float_soft']} (ratio {fp['fixed_over_float_soft']:.2f}; goal <= "
+              f"{FIXED_SPEED_GOAL_RATIO:.2f}: {'met' if fp['speed_goal_met'] else 'NOT MET'})")
     print(f"{len(checks) - failed} passed, {failed} failed")
     return 0 if failed == 0 else 1
 

@@ -8,9 +8,9 @@
 // is on unsigned integers, so nothing can overflow in the C++ sense (unsigned arithmetic
 // wraps by definition) and no shift is ever applied to a negative value.
 //
-// Cost on a Cortex-M3 (counted by hand from the generated code shape, to be measured in
-// ./tools/target): mul_u64 is 4 UMULL plus about 8 adds; divide_u128 is a 64-iteration
-// restoring division, about 10 instructions per iteration.
+// Cost on a Cortex-M3 (measured in ./tools/target, emulated_fixed_ops; docs/fixed-point.md):
+// mul_u64 is 4 UMULL plus a few adds; divide_u128 is Knuth's algorithm D on 32-bit digits
+// with the M3's 32-bit UDIV.
 #pragma once
 
 #include <cstdint>
@@ -79,31 +79,6 @@ constexpr U128 round_shift_right(U128 a, int s) {
   return shift_right(add(a, shift_left(U128{0, 1}, s - 1)), s);
 }
 
-struct DivResult {
-  std::uint64_t quotient = 0;
-  std::uint64_t remainder = 0;
-};
-
-/// floor(n / d) and its remainder for a 128-bit n whose quotient fits 64 bits
-/// (the caller checks n.hi < d, which guarantees it) and d > 0. Restoring division,
-/// one quotient bit per iteration, always 64 iterations (constant time).
-constexpr DivResult divide_u128(U128 n, std::uint64_t d) {
-  std::uint64_t rem = n.hi;
-  std::uint64_t q = 0;
-  for (int i = 63; i >= 0; --i) {
-    const bool carry = (rem >> 63) != 0U;
-    rem = (rem << 1) | ((n.lo >> i) & 1U);
-    q <<= 1;
-    // With the carry the true remainder is >= 2^64 > d; the wrapping subtraction then
-    // yields the exact (< d) result.
-    if (carry || rem >= d) {
-      rem -= d;
-      q |= 1U;
-    }
-  }
-  return DivResult{q, rem};
-}
-
 /// Index of the highest set bit (0..63); x must be nonzero. A loop-free binary search,
 /// so the count is the same for every input (the CLZ instruction would do on the target;
 /// this form keeps the code portable and constexpr).
@@ -118,18 +93,110 @@ constexpr int highest_bit(std::uint64_t x) {
   return n;
 }
 
+struct DivResult {
+  std::uint64_t quotient = 0;
+  std::uint64_t remainder = 0;
+};
+
+struct Div32Result {
+  std::uint32_t quotient = 0;
+  std::uint32_t remainder = 0;
+};
+
+/// (u1 2^32 + u0) / v and its remainder for u1 < v and v >= 2^31 (normalised): Knuth D in
+/// base 2^16 with 32-bit divisions only (Hacker's Delight 9-3, divlu). Each estimate is
+/// at most two too large; the loops stop after two corrections.
+constexpr Div32Result divide_64_by_32(std::uint32_t u1, std::uint32_t u0, std::uint32_t v) {
+  constexpr std::uint32_t kB = 0x10000U;
+  const std::uint32_t vn1 = v >> 16;
+  const std::uint32_t vn0 = v & 0xFFFFU;
+  const std::uint32_t un1 = u0 >> 16;
+  const std::uint32_t un0 = u0 & 0xFFFFU;
+  std::uint32_t q1 = u1 / vn1;
+  std::uint32_t rhat = u1 - q1 * vn1;
+  for (int i = 0; i < 2 && rhat < kB && (q1 >= kB || q1 * vn0 > ((rhat << 16) | un1)); ++i) {
+    --q1;
+    rhat += vn1;
+  }
+  const std::uint32_t un21 = (u1 << 16) + un1 - q1 * v;  // exact mod 2^32: the true value is < v
+  std::uint32_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  for (int i = 0; i < 2 && rhat < kB && (q0 >= kB || q0 * vn0 > ((rhat << 16) | un0)); ++i) {
+    --q0;
+    rhat += vn1;
+  }
+  return Div32Result{(q1 << 16) + q0, (un21 << 16) + un0 - q0 * v};
+}
+
+struct DigitResult {
+  std::uint32_t digit = 0;
+  std::uint64_t remainder = 0;
+};
+
+/// One base-2^32 digit of algorithm D: floor((top 2^32 + low) / d) for top < d and a
+/// normalised d (top bit set), and the remainder. With a two-digit divisor the test
+/// qhat v0 > rhat 2^32 + low is exactly qhat d > numerator, so the corrected estimate is
+/// the quotient.
+constexpr DigitResult divide_digit(std::uint64_t top, std::uint32_t low, std::uint64_t d) {
+  const auto v1 = static_cast<std::uint32_t>(d >> 32);
+  const auto v0 = static_cast<std::uint32_t>(d & kLow32);
+  const auto t1 = static_cast<std::uint32_t>(top >> 32);
+  const auto t0 = static_cast<std::uint32_t>(top & kLow32);
+  std::uint32_t qhat = 0;
+  std::uint64_t rhat = 0;
+  if (t1 >= v1) {  // t1 == v1 (top < d): the estimate is capped at 2^32 - 1
+    qhat = 0xFFFF'FFFFU;
+    rhat = std::uint64_t{t0} + v1;  // top - qhat v1
+  } else {
+    const Div32Result e = divide_64_by_32(t1, t0, v1);
+    qhat = e.quotient;
+    rhat = e.remainder;
+  }
+  for (int i = 0; i < 2 && (rhat >> 32) == 0U && std::uint64_t{qhat} * v0 > ((rhat << 32) | low); ++i) {
+    --qhat;
+    rhat += v1;
+  }
+  // The true remainder is below d < 2^64, so arithmetic mod 2^64 gives it exactly.
+  return DigitResult{qhat, ((top << 32) | low) - std::uint64_t{qhat} * d};
+}
+
+/// floor(n / d) and its remainder for a 128-bit n whose quotient fits 64 bits
+/// (the caller checks n.hi < d, which guarantees it) and d > 0.
+///
+/// Knuth's algorithm D (TAOCP 4.3.1) in base 2^32 on the normalised divisor, each quotient
+/// digit estimated by a 64 / 32 division that is itself algorithm D in base 2^16
+/// (Hacker's Delight, divlu), so the Cortex-M3 divides only with its 32-bit UDIV and never
+/// calls the run-time library's 64-bit division. Every correction loop is bounded (at most
+/// two steps, Knuth's theorem B); the result is exact, hence identical on every machine.
+/// Measured on the M3 (tools/target, emulated_fixed_ops): one Q31.32 division went from
+/// 1 723 instructions (the former 64-step restoring division) to the figure in
+/// docs/fixed-point.md.
+constexpr DivResult divide_u128(U128 n, std::uint64_t d) {
+  const int s = 63 - highest_bit(d);  // normalise: d's top bit set
+  const std::uint64_t dn = d << s;
+  const U128 nn = shift_left(n, s);  // nn.hi < dn still, as n.hi < d
+  const DigitResult hi = divide_digit(nn.hi, static_cast<std::uint32_t>(nn.lo >> 32), dn);
+  const DigitResult lo = divide_digit(hi.remainder, static_cast<std::uint32_t>(nn.lo & kLow32), dn);
+  return DivResult{(std::uint64_t{hi.digit} << 32) | lo.digit, lo.remainder >> s};
+}
+
 struct SqrtResult {
   std::uint64_t root = 0;
   std::uint64_t remainder = 0;
 };
 
 /// floor(sqrt(n)) and n - root^2 for a 128-bit n whose root is below 2^61, digit by
-/// digit (two input bits per step, `pairs` steps from bit 2 pairs - 1 down). Exact.
+/// digit (two input bits per step, `pairs` steps from bit 2 pairs - 1 down; bits above
+/// are ignored). Exact. The input is consumed from the top by shifts of 2, which costs a
+/// few instructions per step on a 32-bit core (a variable 128-bit shift per step cost
+/// about 37 on the Cortex-M3).
 constexpr SqrtResult isqrt_u128(U128 n, int pairs) {
+  U128 x = shift_left(n, 128 - 2 * pairs);  // the first pair now in bits 127..126
   std::uint64_t root = 0;
   std::uint64_t rem = 0;
-  for (int i = pairs - 1; i >= 0; --i) {
-    const std::uint64_t two_bits = shift_right(n, 2 * i).lo & 3U;
+  for (int i = 0; i < pairs; ++i) {
+    const std::uint64_t two_bits = x.hi >> 62;
+    x = U128{(x.hi << 2) | (x.lo >> 62), x.lo << 2};
     rem = (rem << 2) | two_bits;  // rem <= 2 root < 2^61 before the shift: no loss
     const std::uint64_t trial = (root << 2) | 1U;
     root <<= 1;

@@ -38,6 +38,8 @@ fc_add_m3_image(emulated_softfloat_flight
 # The bit-exactness test's target side: the Q31.32 core fed the host's recorded states.
 fc_add_m3_image(emulated_fixed_replay
   SOURCES emulated_fixed_replay.cpp ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp)
+# Instructions per Q31.32 operation (docs/fixed-point.md's cost table).
+fc_add_m3_image(emulated_fixed_ops SOURCES emulated_fixed_ops.cpp)
 # Must FAIL tools/fpu_free_check.py (see fpu_canary.cpp); excluded from `all`.
 fc_add_m3_image(fpu_canary
   SOURCES fpu_canary.cpp ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp)
