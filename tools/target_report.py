@@ -180,25 +180,25 @@ def fixed_point_section(d, fixed_elf, softfloat_elf):
     stack["emulated_fixed_flight"]["image_high_water_bytes"] = fixed.get("stack_high_water_bytes")
     stack["emulated_softfloat_flight"]["image_high_water_bytes"] = soft.get("stack_high_water_bytes")
 
-    def core_size(elf, scalar_pattern):
-        """Flash of the core's functions (name mentions FlightController/laws in this scalar)
-        and the controller object's static RAM: from the symbol table."""
-        text = subprocess.run(["arm-none-eabi-nm", "-S", "-C", "--size-sort", elf], check=True,
-                              capture_output=True, text=True).stdout
+    def tick_code_and_controller(elf, check_json):
+        """Flash of every function reachable from the tick entry points (the floating-point
+        check's call graph, library routines included) and the controller object's static RAM."""
+        reachable = set(json.load(open(check_json))["reachable"])
+        text = subprocess.run(["arm-none-eabi-nm", "-S", "-C", elf], check=True, capture_output=True, text=True).stdout
         flash = ram = 0
         for line in text.splitlines():
             m = re.match(r"^[0-9a-f]+ ([0-9a-f]+) (\w) (.*)$", line)
             if not m:
                 continue
             size, kind, name = int(m.group(1), 16), m.group(2), m.group(3)
-            if kind in "tTwW" and re.search(scalar_pattern, name):
+            if kind in "tTwW" and name in reachable:
                 flash += size
             if kind in "bBdD" and name.endswith("g_controller"):
                 ram += size
         return flash, ram
 
-    fixed_flash, fixed_ram = core_size(fixed_elf, r"fc::math::Fixed<long long, 32>|fc::math::(sin|cos|sqrt|cbrt|exp|log|wrap_pi|atan2|asin|operator)")
-    soft_flash, soft_ram = core_size(softfloat_elf, r"<float>|__aeabi_f|__aeabi_[iul]+2f|sinf|cosf|sqrtf|cbrtf|expf|logf|atan2f|asinf|tanf|floorf|__ieee754_.*f$|__kernel_.*f$")
+    fixed_flash, fixed_ram = tick_code_and_controller(fixed_elf, f"{d}/fpu_check_emulated_fixed_flight.json")
+    soft_flash, soft_ram = tick_code_and_controller(softfloat_elf, f"{d}/fpu_check_softfloat.json")
     image_sizes = {}
     for name, elf in (("emulated_fixed_flight", fixed_elf), ("emulated_softfloat_flight", softfloat_elf)):
         sz = section_sizes(elf)
@@ -250,7 +250,7 @@ def fixed_point_section(d, fixed_elf, softfloat_elf):
         "fixed_over_float_soft": worst_fixed / worst_soft,
         "speed_goal_ratio": FIXED_SPEED_GOAL_RATIO, "speed_goal_met": worst_fixed <= FIXED_SPEED_GOAL_RATIO * worst_soft,
         "insn_per_operation_fixed": ops,
-        "core_flash_bytes": {"fixed": fixed_flash, "float_soft": soft_flash},
+        "tick_code_flash_bytes": {"fixed": fixed_flash, "float_soft": soft_flash},
         "controller_static_ram_bytes": {"fixed": fixed_ram, "float_soft": soft_ram},
         "image_sizes": image_sizes,
         "stack": stack,
@@ -266,7 +266,8 @@ def fixed_point_section(d, fixed_elf, softfloat_elf):
                        and st["image_static_bytes"] >= st["image_high_water_bytes"]))
     checks.append((f"fixed-point tick stack {stack['emulated_fixed_flight']['tick_static_bytes']} B <= {STACK_LIMIT_BYTES}",
                    stack["emulated_fixed_flight"]["tick_static_bytes"] <= STACK_LIMIT_BYTES))
-    checks.append((f"fixed-point core flash {fixed_flash} B <= {FLASH_LIMIT_BYTES}, controller RAM {fixed_ram} B <= "
+    checks.append((f"fixed-point tick code (every function reachable from it) {fixed_flash} B <= {FLASH_LIMIT_BYTES}, "
+                   f"controller object {fixed_ram} B <= "
                    f"{RAM_LIMIT_BYTES}", 0 < fixed_flash <= FLASH_LIMIT_BYTES and 0 < fixed_ram <= RAM_LIMIT_BYTES))
     return section, checks
 
