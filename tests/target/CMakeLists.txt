@@ -7,42 +7,54 @@ set(FC_EMULATED_LINK_SCRIPTS
 if(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m3")
 # --- The FPU-less Cortex-M3 images (issue 10; docs/fixed-point.md "On the Cortex-M3") ---
 # Preset cortex-m3 (tools/toolchains/arm-none-eabi-cortex-m3.cmake): Cortex-M3 instruction
-# set (ARMv7-M, no FP extension), soft-float ABI. Each image compiles the core's sources
-# itself (no fc_core archive), so the tick the check reads is exactly what was compiled here.
+# set (ARMv7-M, no FP extension), soft-float ABI. Each image links the core and the plant
+# from the object libraries below (no fc_core archive), so the tick the check reads is
+# exactly what was compiled here.
+# Compiled once, linked into the images that need them (OBJECT libraries: the .su/.ci
+# files of tools/stack_usage.py stay beside each object).
+function(fc_m3_flags target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE fc_interfaces Eigen3::Eigen fc_warnings)
+  target_compile_definitions(${target} PRIVATE EIGEN_NO_MALLOC)
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti -fstack-usage -fcallgraph-info=su)
+endfunction()
+add_library(m3_core_fixed OBJECT ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp)
+add_library(m3_core_float OBJECT ${PROJECT_SOURCE_DIR}/firmware/core_instantiations.cpp)
+add_library(m3_plant OBJECT
+  ${PROJECT_SOURCE_DIR}/sil/plant/quadrotor_plant.cpp
+  ${PROJECT_SOURCE_DIR}/sil/plant/disturbances.cpp
+  ${PROJECT_SOURCE_DIR}/sil/experiment/run_metrics.cpp)
+add_library(m3_harness OBJECT semihosting.cpp instruction_counter.cpp)
+foreach(lib m3_core_fixed m3_core_float m3_plant m3_harness)
+  fc_m3_flags(${lib})
+endforeach()
+
 function(fc_add_m3_image name)
-  cmake_parse_arguments(M3 "" "" "SOURCES;DEFINITIONS" ${ARGN})
-  add_executable(${name} ${M3_SOURCES} semihosting.cpp instruction_counter.cpp
-    $<TARGET_OBJECTS:hal_stm32f405_startup>)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE fc_interfaces Eigen3::Eigen fc_warnings)
-  target_compile_definitions(${name} PRIVATE EIGEN_NO_MALLOC ${M3_DEFINITIONS})
-  target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti -fstack-usage -fcallgraph-info=su)
+  cmake_parse_arguments(M3 "" "" "SOURCES;OBJECTS;DEFINITIONS" ${ARGN})
+  set(objects $<TARGET_OBJECTS:m3_harness> $<TARGET_OBJECTS:hal_stm32f405_startup>)
+  foreach(lib IN LISTS M3_OBJECTS)
+    list(APPEND objects $<TARGET_OBJECTS:${lib}>)
+  endforeach()
+  add_executable(${name} ${M3_SOURCES} ${objects})
+  fc_m3_flags(${name})
+  target_compile_definitions(${name} PRIVATE ${M3_DEFINITIONS})
   target_link_options(${name} PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
     -Wl,-Map=$<TARGET_FILE:${name}>.map -specs=nosys.specs)
   fc_forbid_heap(${name})
 endfunction()
 
-set(FC_M3_PLANT_SOURCES
-  ${PROJECT_SOURCE_DIR}/sil/plant/quadrotor_plant.cpp
-  ${PROJECT_SOURCE_DIR}/sil/plant/disturbances.cpp
-  ${PROJECT_SOURCE_DIR}/sil/experiment/run_metrics.cpp)
-
 # The Q31.32 core on the M3, flying the helix (paper's and flight configuration).
-fc_add_m3_image(emulated_fixed_flight
-  SOURCES emulated_m3_flight.cpp ${FC_M3_PLANT_SOURCES} ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp
+fc_add_m3_image(emulated_fixed_flight SOURCES emulated_m3_flight.cpp OBJECTS m3_plant m3_core_fixed
   DEFINITIONS FC_M3_FIXED=1)
 # The same flight with the float core on libgcc's soft float: the speed yardstick.
-fc_add_m3_image(emulated_softfloat_flight
-  SOURCES emulated_m3_flight.cpp ${FC_M3_PLANT_SOURCES} ${PROJECT_SOURCE_DIR}/firmware/core_instantiations.cpp
+fc_add_m3_image(emulated_softfloat_flight SOURCES emulated_m3_flight.cpp OBJECTS m3_plant m3_core_float
   DEFINITIONS FC_M3_FIXED=0)
 # The bit-exactness test's target side: the Q31.32 core fed the host's recorded states.
-fc_add_m3_image(emulated_fixed_replay
-  SOURCES emulated_fixed_replay.cpp ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp)
+fc_add_m3_image(emulated_fixed_replay SOURCES emulated_fixed_replay.cpp OBJECTS m3_core_fixed)
 # Instructions per Q31.32 operation (docs/fixed-point.md's cost table).
 fc_add_m3_image(emulated_fixed_ops SOURCES emulated_fixed_ops.cpp)
 # Must FAIL tools/fpu_free_check.py (see fpu_canary.cpp); excluded from `all`.
-fc_add_m3_image(fpu_canary
-  SOURCES fpu_canary.cpp ${PROJECT_SOURCE_DIR}/firmware/core_instantiations_fixed.cpp)
+fc_add_m3_image(fpu_canary SOURCES fpu_canary.cpp OBJECTS m3_core_fixed)
 set_target_properties(fpu_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
 else()
 # Cortex-M4F (preset stm32f405).
