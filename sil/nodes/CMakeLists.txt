@@ -23,3 +23,12 @@ target_link_libraries(can_inject PRIVATE fc_protocol hal_linux fc_warnings)
 add_executable(can_record can_record_main.cpp)
 target_include_directories(can_record PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(can_record PRIVATE hal_linux fc_warnings)
+
+# The fault-injecting bridge between the plant's and the flight controller's interfaces
+# (tools/fault-table, tests/sil/test_fault_bridge.sh; docs/reliability.md).
+add_library(sil_bus_faults STATIC bus_fault_model.cpp)
+target_include_directories(sil_bus_faults PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sil_bus_faults PUBLIC fc_interfaces PRIVATE fc_warnings)
+add_executable(can_fault_bridge can_fault_bridge_main.cpp)
+target_include_directories(can_fault_bridge PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(can_fault_bridge PRIVATE sil_bus_faults fc_protocol hal_linux fc_warnings)
