@@ -7,6 +7,7 @@ add_subdirectory(protocol)
 add_subdirectory(hal_linux)
 add_subdirectory(integration)
 add_subdirectory(campaign)
+add_subdirectory(bus_faults)
 if(FC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
@@ -47,3 +48,10 @@ set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 add_test(NAME sil_flight_config COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_flight_config.sh)
 set_tests_properties(sil_flight_config PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")
+
+# Three rows of the fault table over vcan (plant on vcan0, flight controller on vcan1,
+# sil/nodes/can_fault_bridge between them): 1 % loss, bit flips the classic CRC catches, a
+# silent bus and the failsafe (needs tools/bootstrap sil; docs/reliability.md).
+add_test(NAME sil_fault_bridge COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_fault_bridge.sh)
+set_tests_properties(sil_fault_bridge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/fault_bridge_test")

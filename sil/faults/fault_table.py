@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""The fault table from the rows sil/faults/fault_guest.sh flew (tools/fault-table).
+
+    fault_table.py OUT ROWS_FILE   -> OUT/fault_table.json, OUT/fault_table.md (and stdout)
+
+Per row: what the bridge did to the frames (bridge.json), what the firmware did (fc_node.json:
+rejections by reason, repeated samples answered, arming; plant_node.json: state
+retransmissions, late commands, ESC timeout stops), and the outcome on the plant's true
+state (plant_summary.json): max |e| in 18-22 s, envelope violations, finite; the failsafe
+latency when the arming machine failed safe. "bounds held": every axis below 10 mm in
+18-22 s, no envelope violation, finite. Lockstep rows are also compared with the row named
+"direct" (no bridge): "identical" when every window and RMS error is equal to 1e-12 m.
+"""
+import json
+import os
+import sys
+
+WINDOW_BOUND_M = 0.01
+
+
+def load(*p):
+    try:
+        with open(os.path.join(*p)) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def rows_of(path):
+    out = []
+    for line in open(path):
+        parts = line.split()
+        if not parts or parts[0].startswith("#"):
+            continue
+        out.append({"name": parts[0], "mode": parts[1], "duration_s": float(parts[2]), "state_format": parts[3],
+                    "bridge_args": " ".join(parts[4:])})
+    return out
+
+
+def nonzero(d, skip=()):
+    return {k: v for k, v in (d or {}).items() if v and k not in skip}
+
+
+def measure(out, row):
+    d = os.path.join(out, row["name"])
+    plant, fc, bridge = load(d, "plant_node.json"), load(d, "fc_node.json"), load(d, "bridge.json")
+    run = (load(d, "plant_summary.json").get("runs") or [{}])[0]
+    arming = fc.get("arming", {})
+    r = dict(row)
+    r["flew"] = bool(run) and bool(fc)
+    if not r["flew"]:
+        return r
+    window = run.get("max_abs_err_window_m")
+    r.update({
+        "bridge": {k: nonzero(bridge.get(k), ("received", "forwarded", "max_delay_us", "mean_delay_us", "delayed"))
+                   for k in ("to_fc", "to_plant")} if bridge else None,
+        "bridge_frames": {k: {"received": bridge[k]["received"], "forwarded": bridge[k]["forwarded"],
+                              "mean_delay_us": bridge[k]["mean_delay_us"], "max_delay_us": bridge[k]["max_delay_us"]}
+                          for k in ("to_fc", "to_plant")} if bridge else None,
+        "babble_sent": bridge.get("babble", {}).get("sent") if bridge else None,
+        "fc_rejected": nonzero(fc.get("rejected")),
+        "fc_state_accepted": fc.get("state_transfers_accepted"),
+        "fc_repeated_samples_answered": fc.get("repeated_samples_answered"),
+        "fc_lockstep_invalid_sample_ticks": fc.get("lockstep_invalid_sample_ticks"),
+        "fc_ended_by": fc.get("ended_by"),
+        "arms": arming.get("arms"), "failsafes": arming.get("failsafes"), "rearms": arming.get("rearms"),
+        "failsafe_latency_ms": arming.get("failsafe_latency_ms") if arming.get("failsafes") else None,
+        "failsafe_previous_check_age_ms": arming.get("failsafe_previous_check_age_ms") if arming.get("failsafes") else None,
+        "plant_state_retransmissions": plant.get("state_retransmissions"),
+        "plant_commands": nonzero(plant.get("commands"), ("ok",)),
+        "plant_commands_ok": plant.get("commands", {}).get("ok"),
+        "esc_timeout_stops": plant.get("esc", {}).get("timeout_stops"),
+        "plant_ended_by": plant.get("ended_by"),
+        "wall_s": plant.get("wall_s"),
+        "real_time_factor": plant.get("real_time_factor"),
+        "max_abs_err_window_m": window,
+        "rms_err_m": run.get("rms_err_m"),
+        "envelope_violations": run.get("envelope_violations"),
+        "first_violation_s": run.get("first_violation_s"),
+        "finite": run.get("finite"),
+        "jitter_us": fc.get("jitter_us"),
+    })
+    r["bounds_held"] = (window is not None and all(e < WINDOW_BOUND_M for e in window)
+                        and run.get("envelope_violations") == 0 and run.get("finite") is True)
+    return r
+
+
+def fmt_counts(d):
+    return ", ".join("%s %s" % (k, v) for k, v in d.items()) if d else "-"
+
+
+def main():
+    out, rows_file = sys.argv[1], sys.argv[2]
+    rows = [measure(out, row) for row in rows_of(rows_file)]
+    ref = {r["mode"]: r for r in rows if r["name"] in ("direct", "rt-direct") and r.get("flew")}
+    for r in rows:
+        base = ref.get(r["mode"])
+        if r.get("flew") and base and r["mode"] == "lockstep" and r["max_abs_err_window_m"] and base["max_abs_err_window_m"]:
+            a = r["max_abs_err_window_m"] + r["rms_err_m"]
+            b = base["max_abs_err_window_m"] + base["rms_err_m"]
+            r["identical_to_direct"] = all(abs(x - y) <= 1e-12 for x, y in zip(a, b))
+    with open(os.path.join(out, "fault_table.json"), "w") as f:
+        json.dump({"window_bound_m": WINDOW_BOUND_M, "rows": rows}, f, indent=1)
+    lines = ["| fault | mode | bridge did | flight controller did | plant did | max \\|e\\| 18-22 s (mm) x/y/z | envelope violations | bounds held | failsafe | wall s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if not r.get("flew"):
+            lines.append("| %s | %s | did not fly | | | | | | | |" % (r["name"], r["mode"]))
+            continue
+        bridge = "none (no bridge)" if r["bridge"] is None else "; ".join(
+            "%s: %s" % (k.replace("_", " "), fmt_counts(v)) for k, v in r["bridge"].items() if v) or "forwarded all"
+        if r.get("babble_sent"):
+            bridge += "; babble frames sent %d" % r["babble_sent"]
+        fcd = fmt_counts(dict(r["fc_rejected"], **({"repeated samples answered": r["fc_repeated_samples_answered"]}
+                                                   if r["fc_repeated_samples_answered"] else {}),
+                                **({"ticks on invalid samples": r["fc_lockstep_invalid_sample_ticks"]}
+                                   if r["fc_lockstep_invalid_sample_ticks"] else {})))
+        pd = fmt_counts(dict(({"state retransmissions": r["plant_state_retransmissions"]}
+                              if r["plant_state_retransmissions"] else {}), **r["plant_commands"],
+                             **({"ESC timeout stops": r["esc_timeout_stops"]} if r["esc_timeout_stops"] else {})))
+        w = r["max_abs_err_window_m"]
+        err = "/".join("%.3f" % (1e3 * e) for e in w) if w else "not reached (%s)" % ("finite" if r["finite"] else "NaN")
+        held = ("yes" if r["bounds_held"] else "no") + (" (identical to direct)" if r.get("identical_to_direct") else "")
+        fs = "-" if not r["failsafes"] else "%d failsafe(s), %d rearm(s); first %.1f ms after the last valid state (check before: %.1f ms)" % (
+            r["failsafes"], r["rearms"] or 0, r["failsafe_latency_ms"], r["failsafe_previous_check_age_ms"])
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f |" % (
+            r["name"], r["mode"], bridge, fcd, pd, err, r["envelope_violations"], held, fs, r["wall_s"] or 0))
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(out, "fault_table.md"), "w") as f:
+        f.write(text)
+    sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# tests/sil/test_fault_bridge.sh -- three rows of the fault table over vcan, in ONE with_vcan
+# boot (plant_node on vcan0, fc_node on vcan1, sil/nodes/can_fault_bridge between them):
+#   (1) lockstep, 1 % of the frames lost each way (seeded): the plant resends the lost
+#       samples, the flight controller answers the resent ones without ticking twice, and the
+#       flight is the in-process twin's through the same CAN codecs (so: inside its bounds);
+#   (2) lockstep, classic three-frame state, 1 % of the state frames with one bit flipped:
+#       the transfer CRC catches each (bad_crc, at most one per corrupted frame), the plant
+#       resends, and the flight is again the twin's (through the classic codec);
+#   (3) real time, the bus silent for 300 ms: the flight controller fails safe at its first
+#       check past the 50 ms state timeout and the plant's ESCs stop after 50 ms without a
+#       command; both recover when the bus is back (the controller re-arms after 0.5 s of
+#       valid state, the ESCs resume on the next command).
+# About 2 min (two 23 s / 8 s lockstep flights at a real-time factor near 0.6, one 8 s real-time one).
+# Env: FC_SIL_BUILD, FC_SIL_OUT. Last line "N passed, M failed".
+set -u -o pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+BUILD=${FC_SIL_BUILD:-$ROOT/build/host-release}
+OUT=${FC_SIL_OUT:-$(mktemp -d /tmp/test_fault_bridge.XXXXXX)}
+mkdir -p "$OUT"
+rm -rf "${OUT:?}"/{drop,crc,silence,twin_fd,twin_classic} "$OUT/guest_status"
+for exe in firmware/app/linux/fc_node sil/nodes/plant_node sil/nodes/can_fault_bridge sil/experiment/helix_experiment; do
+    [[ -x $BUILD/$exe ]] || { echo "test_fault_bridge: $BUILD/$exe is not built"; echo "0 passed, 1 failed"; exit 1; }
+done
+cat >"$OUT/rows.txt" <<'ROWS'
+drop    lockstep 23 fd      --seed 1 --drop 0.01
+crc     lockstep 8  classic --seed 1 --direction to-fc --corrupt-payload 0.01
+silence realtime 8  fd      --seed 1 --silence-at-s 3 --silence-s 0.3
+ROWS
+t0=$EPOCHREALTIME
+"$ROOT/sil/vcan/with_vcan" --timeout 600 -- "$ROOT/sil/faults/fault_guest.sh" "$OUT" "$BUILD" "$OUT/rows.txt"
+boot_rc=$?
+H=$BUILD/sil/experiment/helix_experiment
+"$H" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 0 --duration 23 \
+    --through-can-codec --out "$OUT/twin_fd" >/dev/null
+"$H" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 0 --duration 8 \
+    --through-classic-can-codec --out "$OUT/twin_classic" >/dev/null
+/usr/bin/python3 - "$OUT" "$boot_rc" "$(/usr/bin/python3 -c "print(round($EPOCHREALTIME - $t0, 1))")" <<'PY'
+import json, os, sys
+out, boot_rc, wall = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+passed = failed = 0
+def check(name, ok, detail=""):
+    global passed, failed
+    passed, failed = passed + bool(ok), failed + (not ok)
+    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
+def load(*p):
+    try:
+        with open(os.path.join(out, *p)) as f: return json.load(f)
+    except (OSError, ValueError): return {}
+status = {}
+try:
+    for line in open(os.path.join(out, "guest_status")):
+        k, *v = line.split(); status[k] = [int(x) for x in v]
+except OSError: pass
+print("info: with_vcan exit %d, %.1f s wall" % (boot_rc, wall))
+check("boot: with_vcan ran the rows", boot_rc == 0 and len(status) == 3, "exit %d, rows %s" % (boot_rc, status))
+def same_flight(row, twin):
+    a = (load(row, "plant_summary.json").get("runs") or [{}])[0]
+    b = (load(twin, "summary.json").get("runs") or [{}])[0]
+    keys = ("max_abs_err_window_m", "rms_err_m", "max_err_over_rho")
+    va = [x for k in keys for x in (a.get(k) or [])]
+    vb = [x for k in keys for x in (b.get(k) or [])]
+    return bool(va) and len(va) == len(vb) and all(abs(x - y) <= 1e-12 for x, y in zip(va, vb)) \
+        and a.get("envelope_violations") == 0 == b.get("envelope_violations"), a, b
+
+# ---- (1) loss in lockstep
+b, p, f = load("drop", "bridge.json"), load("drop", "plant_node.json"), load("drop", "fc_node.json")
+dropped_fc, dropped_plant = b.get("to_fc", {}).get("dropped", 0), b.get("to_plant", {}).get("dropped", 0)
+check("drop: both nodes and the bridge ran to the end", status.get("drop") == [0, 0] and f.get("ended_by") == "duration"
+      and p.get("ended_by") == "duration", "%s, fc %s, plant %s" % (status.get("drop"), f.get("ended_by"), p.get("ended_by")))
+n = b.get("to_fc", {}).get("received", 0) + b.get("to_plant", {}).get("received", 0)
+check("drop: about 1 % of the frames lost each way (seeded)", n > 40000 and 0.007 < (dropped_fc + dropped_plant) / n < 0.013,
+      "%d of %d to the fc, %d of %d to the plant" % (dropped_fc, b.get("to_fc", {}).get("received", 0), dropped_plant,
+                                                      b.get("to_plant", {}).get("received", 0)))
+# Every lost state and every lost command costs the plant one resend (host stalls past the
+# 20 ms command wait add some); every lost command is answered from the command already
+# computed (a repeated sample), never by a second tick.
+check("drop: the plant resent at least one sample per lost frame", p.get("state_retransmissions", 0) >= dropped_fc + dropped_plant,
+      "%s resends for %d lost frames" % (p.get("state_retransmissions"), dropped_fc + dropped_plant))
+check("drop: the flight controller answered every resent sample of a lost command without ticking",
+      dropped_plant > 0 and f.get("repeated_samples_answered", 0) >= dropped_plant,
+      "repeated samples answered %s, commands lost %d" % (f.get("repeated_samples_answered"), dropped_plant))
+ok, a, tw = same_flight("drop", "twin_fd")
+check("drop: the flight is the in-process twin's through the same codecs (bounds held)", ok,
+      "max |e| 18-22 s mm SIL %s, twin %s" % (a.get("max_abs_err_window_m"), tw.get("max_abs_err_window_m")))
+
+# ---- (2) corruption caught by the transfer CRC
+b, p, f = load("crc", "bridge.json"), load("crc", "plant_node.json"), load("crc", "fc_node.json")
+corrupted = b.get("to_fc", {}).get("corrupted_payload", 0)
+bad_crc = f.get("rejected", {}).get("bad_crc", -1)
+check("crc: bit flips injected in the classic state frames", status.get("crc") == [0, 0] and corrupted > 50,
+      "%d of %d frames" % (corrupted, b.get("to_fc", {}).get("received", 0)))
+others = {k: v for k, v in f.get("rejected", {}).items() if v and k != "bad_crc"}
+check("crc: the transfer CRC caught them (bad_crc, at most one per corrupted frame, no other reason)",
+      0 < bad_crc <= corrupted and bad_crc >= 0.9 * corrupted and not others,
+      "bad_crc %s for %d corrupted frames; other reasons %s" % (bad_crc, corrupted, others or "none"))
+ok, a, tw = same_flight("crc", "twin_classic")
+check("crc: the flight is the in-process twin's through the classic codec", ok,
+      "rms |e| m SIL %s, twin %s" % (a.get("rms_err_m"), tw.get("rms_err_m")))
+
+# ---- (3) silent bus in real time
+b, p, f = load("silence", "bridge.json"), load("silence", "plant_node.json"), load("silence", "fc_node.json")
+ar = f.get("arming", {})
+timeout_ms = ar.get("state_timeout_s", 0.05) * 1e3
+silenced = b.get("to_fc", {}).get("silenced", 0) + b.get("to_plant", {}).get("silenced", 0)
+check("silence: the bridge kept the bus silent for 300 ms (about 300 frames each way)", 400 < silenced < 800,
+      "%d frames" % silenced)
+check("silence: the flight controller failed safe", ar.get("failsafes", 0) >= 1, "failsafes %s" % ar.get("failsafes"))
+lat, prev = ar.get("failsafe_latency_ms", -1), ar.get("failsafe_previous_check_age_ms", -1)
+check("silence: at its first check past the %.0f ms state timeout" % timeout_ms, 0 <= prev <= timeout_ms < lat,
+      "previous check at state age %.1f ms, failsafe at %.1f ms" % (prev, lat))
+check("silence: it re-armed once the state was back (0.5 s of valid state)", ar.get("rearms", 0) >= 1,
+      "rearms %s, transitions %s" % (ar.get("rearms"), f.get("arming_transitions")))
+esc = p.get("esc", {})
+check("silence: the plant's ESCs stopped without commands and resumed", esc.get("timeout_stops", 0) >= 1 and esc.get("resumes", 0) >= 1,
+      "stops %s resumes %s" % (esc.get("timeout_stops"), esc.get("resumes")))
+print("%d passed, %d failed" % (passed, failed))
+sys.exit(1 if failed else 0)
+PY
