@@ -71,6 +71,10 @@ def measure(out, row):
         "plant_commands_ok": plant.get("commands", {}).get("ok"),
         "esc_timeout_stops": plant.get("esc", {}).get("timeout_stops"),
         "plant_ended_by": plant.get("ended_by"),
+        # Plant flight ticks the controller never answered (its commands lost past every
+        # resend): the controller's reference time is its own tick count, so it lags by this.
+        "plant_ticks_without_controller": (plant.get("flight_ticks", 0) - fc.get("flight_ticks", 0))
+                                          if plant.get("flight_ticks") is not None and fc.get("flight_ticks") is not None else None,
         "wall_s": plant.get("wall_s"),
         "real_time_factor": plant.get("real_time_factor"),
         "max_abs_err_window_m": window,
@@ -117,7 +121,9 @@ def main():
                                    if r["fc_lockstep_invalid_sample_ticks"] else {})))
         pd = fmt_counts(dict(({"state retransmissions": r["plant_state_retransmissions"]}
                               if r["plant_state_retransmissions"] else {}), **r["plant_commands"],
-                             **({"ESC timeout stops": r["esc_timeout_stops"]} if r["esc_timeout_stops"] else {})))
+                             **({"ESC timeout stops": r["esc_timeout_stops"]} if r["esc_timeout_stops"] else {}),
+                             **({"flight ticks without the controller": r["plant_ticks_without_controller"]}
+                                if r["mode"] == "lockstep" and r["plant_ticks_without_controller"] else {})))
         w = r["max_abs_err_window_m"]
         err = "/".join("%.3f" % (1e3 * e) for e in w) if w else "not reached (%s)" % ("finite" if r["finite"] else "NaN")
         held = ("yes" if r["bounds_held"] else "no") + (" (identical to direct)" if r.get("identical_to_direct") else "")
