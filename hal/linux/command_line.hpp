@@ -99,12 +99,13 @@ class CommandLine {
       bool flag = false;
       for (std::string_view f : flags) flag = flag || f == name;
       if (!flag && i + 1 >= argc_) {
-        std::fprintf(stderr, "%s: %s needs a value\n", program, argv_[i]);
+        // (void): a message stderr cannot take has nowhere else to go; the false return says it.
+        (void)std::fprintf(stderr, "%s: %s needs a value\n", program, argv_[i]);
         return false;
       }
       const std::string_view value = flag ? std::string_view{} : std::string_view{argv_[++i]};
       if (!on_option(name, value)) {
-        std::fprintf(stderr, "%s: unknown option or bad value: %s%s%s\n", program, std::string(name).c_str(),
+        (void)std::fprintf(stderr, "%s: unknown option or bad value: %s%s%s\n", program, std::string(name).c_str(),
                      flag ? "" : " ", std::string(value).c_str());
         return false;
       }

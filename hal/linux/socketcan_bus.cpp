@@ -436,9 +436,9 @@ std::size_t SocketCanBus::receive_into(CanAnyFrame* frames, std::uint64_t* times
   std::size_t out = 0;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const msghdr& h = s.msgs[k].msg_hdr;
+    msghdr& h = s.msgs[k].msg_hdr;  // not const: glibc's CMSG_NXTHDR takes a msghdr*
     std::uint64_t ts = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&h), c)) {
+    for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
       if (c->cmsg_level != SOL_SOCKET) continue;
       if (c->cmsg_type == SO_TIMESTAMP) {
         timeval tv{};

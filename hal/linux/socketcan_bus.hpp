@@ -74,6 +74,9 @@ class SocketCanBus {
   ~SocketCanBus();
   SocketCanBus(const SocketCanBus&) = delete;
   SocketCanBus& operator=(const SocketCanBus&) = delete;
+  // Not movable either: the message headers in scratch_storage_ point into the object.
+  SocketCanBus(SocketCanBus&&) = delete;
+  SocketCanBus& operator=(SocketCanBus&&) = delete;
 
   /// Opens and binds the socket. Returns false (errno-style message in last_error()) on failure.
   bool open(const SocketCanOptions& options);

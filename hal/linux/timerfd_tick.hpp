@@ -19,6 +19,8 @@ class TimerfdTick {
   ~TimerfdTick();
   TimerfdTick(const TimerfdTick&) = delete;
   TimerfdTick& operator=(const TimerfdTick&) = delete;
+  TimerfdTick(TimerfdTick&&) = delete;  // owns a file descriptor: one owner, never moved
+  TimerfdTick& operator=(TimerfdTick&&) = delete;
 
   /// Arms the timer: first expiration one period from now. False on failure.
   bool start(std::uint32_t period_us);

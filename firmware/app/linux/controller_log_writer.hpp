@@ -19,6 +19,8 @@ class ControllerLogWriter {
   ControllerLogWriter() = default;
   ControllerLogWriter(const ControllerLogWriter&) = delete;
   ControllerLogWriter& operator=(const ControllerLogWriter&) = delete;
+  ControllerLogWriter(ControllerLogWriter&&) = delete;  // owns an open FILE: one owner, never moved
+  ControllerLogWriter& operator=(ControllerLogWriter&&) = delete;
   ~ControllerLogWriter() { close(); }
 
   static constexpr const char* kHeader =
@@ -33,7 +35,9 @@ class ControllerLogWriter {
 
   bool open(const std::string& path) {
     close();
-    file_ = std::fopen(path.c_str(), "w");
+    // The FILE is owned by this object (closed in close() and the destructor); gsl::owner
+    // would say so to the checker, but the project has no GSL dependency.
+    file_ = std::fopen(path.c_str(), "w");  // NOLINT(cppcoreguidelines-owning-memory)
     if (file_ == nullptr) return false;
     if (std::fputs(kHeader, file_) < 0) ++write_errors_;
     return true;
@@ -41,7 +45,7 @@ class ControllerLogWriter {
 
   void close() {
     if (file_ == nullptr) return;
-    if (std::fclose(file_) != 0) ++write_errors_;
+    if (std::fclose(file_) != 0) ++write_errors_;  // NOLINT(cppcoreguidelines-owning-memory): see open()
     file_ = nullptr;
   }
 

@@ -81,27 +81,27 @@ class StateLink {
     return true;
   }
 
-  /// `"rejected": {...}` with this format's reasons (for fc_node.json).
-  void write_rejected_json(std::FILE* f) const {
+  /// `"rejected": {...}` with this format's reasons (for fc_node.json); false when the
+  /// stream refused it.
+  bool write_rejected_json(std::FILE* f) const {
     if (format_ == StateFormat::kFd) {
       const auto& c = fd_.counters();
-      std::fprintf(f,
+      return std::fprintf(f,
                    "\"rejected\": {\"not_extended\": %u, \"unknown_id\": %u, \"wrong_source_node\": %u, \"not_fd\": %u,"
                    " \"wrong_length\": %u, \"not_single_frame\": %u, \"duplicate_transfer_id\": %u,"
                    " \"stale_transfer_id\": %u, \"sample_time_backwards\": %u, \"invalid_value\": %u}",
                    c.not_extended, c.unknown_id, c.wrong_source_node, c.not_fd, c.wrong_length, c.not_single_frame,
-                   c.duplicate_transfer_id, c.stale_transfer_id, c.sample_time_backwards, c.invalid_value);
-      return;
+                   c.duplicate_transfer_id, c.stale_transfer_id, c.sample_time_backwards, c.invalid_value) >= 0;
     }
     const auto& c = classic_.counters();
-    std::fprintf(f,
+    return std::fprintf(f,
                  "\"rejected\": {\"not_extended\": %u, \"unknown_id\": %u, \"wrong_source_node\": %u, \"wrong_dlc\": %u,"
                  " \"missing_start\": %u, \"wrong_toggle\": %u, \"missing_frame\": %u, \"malformed_transfer\": %u,"
                  " \"transfer_timeout\": %u, \"bad_crc\": %u, \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u,"
                  " \"invalid_value\": %u, \"fd_frame\": %u}",
                  c.not_extended, c.unknown_id, c.wrong_source_node, c.wrong_dlc, c.missing_start, c.wrong_toggle,
                  c.missing_frame, c.malformed_transfer, c.transfer_timeout, c.bad_crc, c.duplicate_transfer_id,
-                 c.stale_transfer_id, c.invalid_value, fd_frames_on_classic_link_);
+                 c.stale_transfer_id, c.invalid_value, fd_frames_on_classic_link_) >= 0;
   }
 
  private:
