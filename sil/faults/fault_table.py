@@ -73,7 +73,8 @@ def measure(out, row):
         "plant_ended_by": plant.get("ended_by"),
         # Plant flight ticks the controller never answered (its commands lost past every
         # resend): the controller's reference time is its own tick count, so it lags by this.
-        "plant_ticks_without_controller": (plant.get("flight_ticks", 0) - fc.get("flight_ticks", 0))
+        # (The plant's last flight tick, flight_ticks, is answered too: flight_ticks + 1 ticks.)
+        "plant_ticks_without_controller": (plant.get("flight_ticks", 0) + 1 - fc.get("flight_ticks", 0))
                                           if plant.get("flight_ticks") is not None and fc.get("flight_ticks") is not None else None,
         "wall_s": plant.get("wall_s"),
         "real_time_factor": plant.get("real_time_factor"),

@@ -9,6 +9,7 @@
 //       [--delay-us D] [--jitter-us J]
 //       [--silence-at-s T --silence-s S]             (every frame lost, both ways)
 //       [--babble-id HEX --babble-period-us P --babble-at-s T --babble-s S]
+//       [--faults-from-s T]                          (per-frame faults only from T on)
 //       [--idle-exit-s S] [--out FILE.json]
 //
 // Why two interfaces and not one with rewritten IDs: the nodes stay as they fly in the SIL
@@ -75,6 +76,9 @@ struct Options {
   sil::BusFaultRates rates{};
   sil::BusFaultWindows windows{};
   double idle_exit_s = 5.0;
+  /// Per-frame faults act only on frames from this time on (e.g. after the controller armed:
+  /// a corrupted stop command would otherwise release the plant's launch stand early).
+  std::uint64_t faults_from_us = 0;
 };
 
 void usage() {
@@ -84,7 +88,7 @@ void usage() {
       "         [--duplicate P] [--reorder P] [--corrupt-payload P] [--corrupt-tail P] [--truncate P]\n"
       "         [--delay-us D] [--jitter-us J] [--silence-at-s T --silence-s S]\n"
       "         [--babble-id HEX --babble-period-us P --babble-at-s T --babble-s S]\n"
-      "         [--idle-exit-s S] [--out FILE.json]");
+      "         [--faults-from-s T] [--idle-exit-s S] [--out FILE.json]");
 }
 
 bool probability(std::string_view v, double& out) {
@@ -161,6 +165,8 @@ bool parse(int argc, char** argv, Options& o) {
       return seconds_us(v, o.windows.babble_start_us);
     } else if (name == "--babble-s") {
       return seconds_us(v, o.windows.babble_length_us);
+    } else if (name == "--faults-from-s") {
+      return seconds_us(v, o.faults_from_us);
     } else if (name == "--idle-exit-s") {
       return fc::hal::linux_host::to_double(v, o.idle_exit_s) && o.idle_exit_s > 0.0;
     } else {
@@ -179,8 +185,10 @@ struct Pending {
 /// One direction: frames read on `in`, decided by the model, queued, sent on `out`.
 class Direction {
  public:
-  Direction(const char* name, SocketCanBus& in, SocketCanBus& out, const sil::BusFaultRates& rates, std::uint64_t seed)
-      : name_(name), in_(in), out_(out), model_(rates, seed) {}
+  Direction(const char* name, SocketCanBus& in, SocketCanBus& out, const sil::BusFaultRates& rates, std::uint64_t seed,
+            std::uint64_t faults_from_us)
+      : name_(name), in_(in), out_(out), model_(rates, seed), clean_(sil::BusFaultRates{}, seed),
+        faults_from_us_(faults_from_us) {}
 
   const char* name() const { return name_; }
   SocketCanBus& in() { return in_; }
@@ -190,8 +198,9 @@ class Direction {
                const sil::BusFaultWindows& w) {
     ++c_.received;
     CanAnyFrame frame = received;
-    // Decide first: every frame draws its numbers whatever the windows say.
-    const sil::FrameDecision d = model_.decide(frame, c_);
+    // Decide first: every frame draws its numbers whatever the windows say (before
+    // faults_from_us through a fault-free model: the faulty one's draws start there).
+    const sil::FrameDecision d = bus_t_us >= faults_from_us_ ? model_.decide(frame, c_) : clean_.decide(frame, c_);
     if (w.silent_at(bus_t_us)) {
       ++c_.silenced;
       return;
@@ -275,6 +284,8 @@ class Direction {
   SocketCanBus& in_;
   SocketCanBus& out_;
   sil::BusFaultModel model_;
+  sil::BusFaultModel clean_;
+  std::uint64_t faults_from_us_;
   sil::BusFaultCounters c_{};
   std::array<Pending, kQueueCapacity> queue_{};
   std::size_t head_ = 0, count_ = 0;
@@ -324,8 +335,9 @@ int main(int argc, char** argv) {
   const sil::BusFaultRates none{};
   const bool to_fc_faults = o.which != Which::kToPlant, to_plant_faults = o.which != Which::kToFc;
   // Separate streams per direction: the state's faults do not depend on the commands'.
-  Direction to_fc("to_fc", plant_bus, fc_bus, to_fc_faults ? o.rates : none, o.seed * 2U + 1U);
-  Direction to_plant("to_plant", fc_bus, plant_bus, to_plant_faults ? o.rates : none, o.seed * 2U + 2U);
+  Direction to_fc("to_fc", plant_bus, fc_bus, to_fc_faults ? o.rates : none, o.seed * 2U + 1U, o.faults_from_us);
+  Direction to_plant("to_plant", fc_bus, plant_bus, to_plant_faults ? o.rates : none, o.seed * 2U + 2U,
+                     o.faults_from_us);
   std::array<Direction*, 2> dirs{&to_fc, &to_plant};
 
   struct sigaction sa{};
@@ -420,11 +432,11 @@ int main(int argc, char** argv) {
                  "{\"node\": \"can_fault_bridge\", \"plant_interface\": \"%s\", \"fc_interface\": \"%s\", \"seed\": %llu,"
                  " \"direction\": \"%s\", \"ended_by\": \"%s\",\n \"rates\": {\"drop\": %g, \"burst_start\": %g,"
                  " \"burst_length\": %u, \"duplicate\": %g, \"reorder\": %g, \"corrupt_payload\": %g, \"corrupt_tail\": %g,"
-                 " \"truncate\": %g, \"delay_us\": %u, \"jitter_us\": %u},\n",
+                 " \"truncate\": %g, \"delay_us\": %u, \"jitter_us\": %u}, \"faults_from_s\": %.3f,\n",
                  o.plant_interface.c_str(), o.fc_interface.c_str(), static_cast<unsigned long long>(o.seed),
                  o.which == Which::kBoth ? "both" : o.which == Which::kToFc ? "to-fc" : "to-plant", ended_by, r.drop,
                  r.burst_start, r.burst_length, r.duplicate, r.reorder, r.corrupt_payload, r.corrupt_tail, r.truncate,
-                 r.delay_us, r.jitter_us);
+                 r.delay_us, r.jitter_us, static_cast<double>(o.faults_from_us) * 1e-6);
     const sil::BusFaultWindows& w = o.windows;
     std::fprintf(f,
                  " \"silence\": {\"at_s\": %.3f, \"length_s\": %.3f}, \"babble\": {\"id\": \"%08X\", \"period_us\": %u,"

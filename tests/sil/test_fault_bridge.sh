@@ -5,10 +5,11 @@
 #       samples, the flight controller answers the resent ones without ticking twice, and the
 #       flight is the in-process twin's through the same CAN codecs (so: inside its bounds);
 #   (2) lockstep, classic three-frame state, 1 % of the state frames with one bit flipped:
-#       the transfer CRC catches each (bad_crc, at most one per corrupted frame), the plant
-#       resends, and the flight stays within 0.01 mm RMS of the twin through the classic codec
-#       (not bit for bit: the classic transfer has no sample time, so a sample the plant resends
-#       after a host stall, not a loss, is a new tick for the controller: fc_node_main.cpp);
+#       the transfer CRC catches each (bad_crc, at most one per corrupted frame, no other
+#       reason), the plant resends, the controller never fails safe. (Not compared with the
+#       twin: the classic transfer has no sample time, so a sample the plant resends after a
+#       host stall, not a loss, is one more tick for the controller, fc_node_main.cpp; how
+#       many depends on the host's load.)
 #   (3) real time, the bus silent for 300 ms: the flight controller fails safe at its first
 #       check past the 50 ms state timeout (stop command: 0 rad/s on every rotor) and the
 #       plant's ESCs stop after 50 ms without a command and resume on the stop commands when
@@ -36,8 +37,6 @@ boot_rc=$?
 H=$BUILD/sil/experiment/helix_experiment
 "$H" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 0 --duration 23 \
     --through-can-codec --out "$OUT/twin_fd" >/dev/null
-"$H" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 0 --duration 8 \
-    --through-classic-can-codec --out "$OUT/twin_classic" >/dev/null
 /usr/bin/python3 - "$OUT" "$boot_rc" "$(/usr/bin/python3 -c "print(round($EPOCHREALTIME - $t0, 1))")" <<'PY'
 import json, os, sys
 out, boot_rc, wall = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
@@ -97,9 +96,10 @@ others = {k: v for k, v in f.get("rejected", {}).items() if v and k != "bad_crc"
 check("crc: the transfer CRC caught them (bad_crc, at most one per corrupted frame, no other reason)",
       0 < bad_crc <= corrupted and bad_crc >= 0.9 * corrupted and not others,
       "bad_crc %s for %d corrupted frames; other reasons %s" % (bad_crc, corrupted, others or "none"))
-ok, a, tw = same_flight("crc", "twin_classic", 1e-5)
-check("crc: the flight within 0.01 mm RMS of the in-process twin through the classic codec", ok,
-      "rms |e| m SIL %s, twin %s" % (a.get("rms_err_m"), tw.get("rms_err_m")))
+run = (load("crc", "plant_summary.json").get("runs") or [{}])[0]
+check("crc: no failsafe, the flight finite", f.get("arming", {}).get("failsafes") == 0 and run.get("finite") is True
+      and f.get("ended_by") == "duration", "failsafes %s, finite %s, fc ended by %s" % (
+      f.get("arming", {}).get("failsafes"), run.get("finite"), f.get("ended_by")))
 
 # ---- (3) silent bus in real time
 b, p, f = load("silence", "bridge.json"), load("silence", "plant_node.json"), load("silence", "fc_node.json")
