@@ -231,7 +231,7 @@ class Direction {
     std::size_t n = 0;
     while (count_ > 0 && queue_[head_].release_us <= now_us && n < batch.size()) {
       const Pending& p = queue_[head_];
-      const std::uint64_t delay = now_us - p.received_us;
+      const std::uint64_t delay = now_us > p.received_us ? now_us - p.received_us : 0U;
       c_.total_delay_us += delay;
       if (delay > c_.max_delay_us) c_.max_delay_us = delay;
       batch[n++] = p.frame;
@@ -249,6 +249,14 @@ class Direction {
       if (next == 0 || held_deadline < next) next = held_deadline;
     }
     return next;
+  }
+
+  /// Sends up to one batch of what is queued or held, due or not; true while more is left.
+  bool flush_all(std::uint64_t now_us) {
+    release_held(now_us, 0);
+    for (std::size_t i = 0; i < count_; ++i) queue_[(head_ + i) % kQueueCapacity].release_us = 0;
+    flush(now_us);
+    return count_ > 0;
   }
 
   static bool babble_saturates(const sil::BusFaultWindows& w) {
@@ -354,9 +362,12 @@ int main(int argc, char** argv) {
   babble.data = {0xBA, 0xBB, 0x1E, 0x00, 0x00, 0x00, 0x00, 0xC0};
   const char* ended_by = "signal";
   // System calls are what a user-mode Linux guest pays for (about 40 us each), so a frame
-  // that needs no delay costs one ppoll, one recvmmsg and one sendmmsg: its time is the
-  // kernel's receive stamp, and it goes out in the same round. The clock is read only when
-  // something waits for a time (a queued frame, a babble, a hold) or ppoll timed out.
+  // that needs no delay costs one ppoll, one recvmmsg, one clock read and one sendmmsg: it
+  // goes out in the same round. (Not the kernel's receive stamp for its time: inside
+  // user-mode Linux the realtime stamp converted to the monotonic clock was measured
+  // running ahead of it, which held delayed frames far longer than asked.) The clock is
+  // read at the top of a round only when something waits for a time (a queued frame, a
+  // babble, a hold) or ppoll timed out.
   std::uint64_t now = monotonic_us();
   bool need_clock = false;
   while (g_stop == 0) {
@@ -405,20 +416,19 @@ int main(int argc, char** argv) {
       if ((fds[i].revents & POLLIN) == 0) continue;
       Direction& d = *dirs[i];
       const std::size_t n = d.in().receive_batch(frames.data(), stamps.data(), frames.size());
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::uint64_t t = stamps[k] > now ? stamps[k] : now;  // the clock never runs back
-        now = t;
-        if (t0_us == 0) t0_us = t;
-        last_frame_us = t;
-        d.receive(frames[k], t, t - t0_us, o.windows);
-      }
-      if (n > 0) d.flush(now);
+      if (n == 0) continue;
+      now = monotonic_us();
+      if (t0_us == 0) t0_us = now;
+      last_frame_us = now;
+      for (std::size_t k = 0; k < n; ++k) d.receive(frames[k], now, now - t0_us, o.windows);
+      d.flush(now);
     }
   }
   // Whatever is still queued goes out (a delayed last command must not be lost by the stop).
+  // (Sent now: their delay is counted up to now, what they waited.)
   for (int round = 0; round < 100; ++round) {
     bool queued = false;
-    for (Direction* d : dirs) queued = d->flush(~std::uint64_t{0} >> 1) != 0 || queued;
+    for (Direction* d : dirs) queued = d->flush_all(monotonic_us()) || queued;
     if (!queued) break;
   }
   if (!o.out.empty()) {
