@@ -52,7 +52,7 @@ def measure(out, row):
         return r
     window = run.get("max_abs_err_window_m")
     r.update({
-        "bridge": {k: nonzero(bridge.get(k), ("received", "forwarded", "max_delay_us", "mean_delay_us", "delayed"))
+        "bridge": {k: nonzero(bridge.get(k), ("received", "forwarded", "max_delay_us", "mean_delay_us"))
                    for k in ("to_fc", "to_plant")} if bridge else None,
         "bridge_frames": {k: {"received": bridge[k]["received"], "forwarded": bridge[k]["forwarded"],
                               "mean_delay_us": bridge[k]["mean_delay_us"], "max_delay_us": bridge[k]["max_delay_us"]}
@@ -84,6 +84,9 @@ def measure(out, row):
         "first_violation_s": run.get("first_violation_s"),
         "finite": run.get("finite"),
         "jitter_us": fc.get("jitter_us"),
+        # fc_node's wall clock since its start; the plant's run ends about 1 s before it does.
+        "failsafe_at_s": [t["at_s"] for t in fc.get("arming_transitions", []) if t.get("to") == "failsafe"],
+        "fc_wall_s": fc.get("wall_s"),
     })
     r["bounds_held"] = (window is not None and all(e < WINDOW_BOUND_M for e in window)
                         and run.get("envelope_violations") == 0 and run.get("finite") is True)
@@ -113,7 +116,11 @@ def main():
             lines.append("| %s | %s | did not fly | | | | | | | |" % (r["name"], r["mode"]))
             continue
         bridge = "none (no bridge)" if r["bridge"] is None else "; ".join(
-            "%s: %s" % (k.replace("_", " "), fmt_counts(v)) for k, v in r["bridge"].items() if v) or "forwarded all"
+            "%s: %s" % (k.replace("_", " "), fmt_counts({x: y for x, y in v.items() if x != "delayed"}))
+            for k, v in r["bridge"].items() if {x: y for x, y in v.items() if x != "delayed"}) or "forwarded all"
+        for k, v in (r["bridge_frames"] or {}).items():
+            if (r["bridge"].get(k) or {}).get("delayed") or r["bridge_args"].find("--delay-us") >= 0:
+                bridge += "; %s: mean delay %.0f us" % (k.replace("_", " "), v["mean_delay_us"])
         if r.get("babble_sent"):
             bridge += "; babble frames sent %d" % r["babble_sent"]
         fcd = fmt_counts(dict(r["fc_rejected"], **({"repeated samples answered": r["fc_repeated_samples_answered"]}
@@ -128,8 +135,11 @@ def main():
         w = r["max_abs_err_window_m"]
         err = "/".join("%.3f" % (1e3 * e) for e in w) if w else "not reached (%s)" % ("finite" if r["finite"] else "NaN")
         held = ("yes" if r["bounds_held"] else "no") + (" (identical to direct)" if r.get("identical_to_direct") else "")
-        fs = "-" if not r["failsafes"] else "%d failsafe(s), %d rearm(s); first %.1f ms after the last valid state (check before: %.1f ms)" % (
-            r["failsafes"], r["rearms"] or 0, r["failsafe_latency_ms"], r["failsafe_previous_check_age_ms"])
+        if r["mode"] == "realtime":
+            held = "not judged (real time inside user-mode Linux)"
+        fs = "-" if not r["failsafes"] else "%d failsafe(s) at %s s, %d rearm(s); %.1f ms after the last valid state (check before: %.1f ms)" % (
+            r["failsafes"], ", ".join("%.2f" % t for t in r["failsafe_at_s"]), r["rearms"] or 0, r["failsafe_latency_ms"],
+            r["failsafe_previous_check_age_ms"])
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f |" % (
             r["name"], r["mode"], bridge, fcd, pd, err, r["envelope_violations"], held, fs, r["wall_s"] or 0))
     text = "\n".join(lines) + "\n"
