@@ -132,6 +132,9 @@ class FlightController {
   RotorMixer<T> mixer_{};
 
   bool position_sample_plausible(const Vec3<T>& position, const Vec3<T>& velocity);
+  /// The velocity gate alone: within max_velocity_jump_m_s of the last accepted sample,
+  /// widened by the periods since it accepted (true while the gate is off or not armed).
+  bool velocity_within_gate(const Vec3<T>& velocity) const;
 
   LatestValue<AttitudeSetpoint<T>> setpoint_{};
   // Flight configuration state (each unused by paper()).

@@ -193,19 +193,24 @@ template <typename T>
 bool FlightController<T>::accumulate_velocity(const VehicleState<T>& state) {
   if (!detail::plausible_state(state)) return false;
   const Vec3<T> velocity = detail::to_vec3(state.velocity_m_s);
-  if (gate_armed_ && config_.max_velocity_jump_m_s > T(0)) {
-    // The velocity gate's bound, widened like the gate's by the periods since it last
-    // accepted: an intermediate glitch is left out of the mean, not divided into it.
-    const T bound = static_cast<T>(gate_consecutive_rejections_ + 1) * config_.max_velocity_jump_m_s;
-    for (int i = 0; i < 3; ++i) {
-      if (!(math::abs(velocity[i] - gate_velocity_[i]) <= bound)) {
-        ++status_.velocity_samples_left_out_of_mean;
-        return false;
-      }
-    }
+  // The position loop's own velocity gate: an intermediate glitch is left out of the mean,
+  // not divided into it.
+  if (!velocity_within_gate(velocity)) {
+    ++status_.velocity_samples_left_out_of_mean;
+    return false;
   }
   velocity_sum_m_s_ += velocity;
   ++velocity_samples_;
+  return true;
+}
+
+template <typename T>
+bool FlightController<T>::velocity_within_gate(const Vec3<T>& velocity) const {
+  if (!gate_armed_ || !(config_.max_velocity_jump_m_s > T(0))) return true;
+  const T bound = static_cast<T>(gate_consecutive_rejections_ + 1) * config_.max_velocity_jump_m_s;
+  for (int i = 0; i < 3; ++i) {
+    if (!(math::abs(velocity[i] - gate_velocity_[i]) <= bound)) return false;
+  }
   return true;
 }
 
@@ -306,11 +311,8 @@ bool FlightController<T>::position_sample_plausible(const Vec3<T>& position, con
     // dropouts widen what physics allows).
     const T periods = static_cast<T>(gate_consecutive_rejections_ + 1);
     const Vec3<T> predicted = gate_position_ + (periods * dt) * gate_velocity_;
+    if (!velocity_within_gate(velocity)) plausible = false;
     for (int i = 0; i < 3; ++i) {
-      if (config_.max_velocity_jump_m_s > T(0) &&
-          !(math::abs(velocity[i] - gate_velocity_[i]) <= periods * config_.max_velocity_jump_m_s)) {
-        plausible = false;
-      }
       if (config_.max_position_jump_m > T(0) &&
           !(math::abs(position[i] - predicted[i]) <= periods * config_.max_position_jump_m)) {
         plausible = false;
