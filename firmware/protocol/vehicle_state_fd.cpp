@@ -61,9 +61,15 @@ bool encode_vehicle_state_fd(const VehicleState<double>& state, std::uint64_t sa
   }
 
   data[detail::kFdTailByte] = encode_tail_byte(TailByte{true, true, false, transfer_id});
+  detail::fd_store_crc(data);  // last: it covers the tail byte too
   out = f;
   if (report != nullptr) *report = local;
   return true;
+}
+
+void reseal_vehicle_state_fd(CanAnyFrame& frame) {
+  if (frame.length != kVehicleStateFdLength) return;
+  detail::fd_store_crc(frame.data.data());
 }
 
 }  // namespace fc::protocol

@@ -18,8 +18,16 @@
 //   bytes 19..30  velocity_m_s[3]
 //   bytes 31..42  euler_rad[3]         (roll, pitch, yaw; yaw wrapped to [-pi, pi])
 //   bytes 43..54  body_rate_rad_s[3]
-//   bytes 55..62  zero padding
+//   bytes 55..56  frame CRC, uint16 little-endian: CRC-16-CCITT-FALSE (transfer_crc.hpp)
+//                 seeded with kVehicleStateFdSignature, over bytes 0..54, then 57..63
+//                 (every byte of the frame but the CRC itself, tail byte included)
+//   bytes 57..62  zero padding
 //   byte  63      tail byte
+// Why a CRC although DroneCAN single-frame transfers have none: the CAN FD CRC-21 protects
+// the frame on the wire only, not in a gateway, a buffer or a faulty sender; one bit flipped
+// there in the sample time made a sample 2^55 us in the future valid (docs/reliability.md,
+// corrupt-state-1pct). CRC-16 detects every error of up to 3 bits in this frame (Hamming
+// distance 4 for messages up to 32751 bits) and any other with probability 1 - 2^-16.
 // Invalid values: the sender writes a quiet NaN for a value that is not finite or
 // outside kVehicleStateFdLimits (and reports it); the receiver drops such a sample.
 #pragma once
@@ -35,6 +43,25 @@ namespace fc::protocol {
 inline constexpr std::uint8_t kVehicleStateFdLength = 64;
 inline constexpr std::uint8_t kVehicleStateFdPayloadBytes = 55;
 inline constexpr std::uint64_t kVehicleStateFdMaxSampleTimeUs = (std::uint64_t{1} << 56) - 1U;
+inline constexpr std::uint8_t kVehicleStateFdCrcFirstByte = 55;  ///< uint16 LE in bytes 55..56
+/// CRC-64-WE of the normalised definition of firmware/protocol/dsdl/ppcfc/20401.VehicleStateFD
+/// (tested against the file); it seeds the frame CRC, so a receiver built for another
+/// definition of the type rejects the frame as bad_crc instead of misreading it.
+inline constexpr std::uint64_t kVehicleStateFdSignature = 0xE846763F80A80AB5ULL;
+/// How far a sample time may run ahead of the last accepted one beyond the receive time
+/// elapsed between them, while the last accepted sample is inside the transfer-ID window
+/// (else sample_time_ahead). What the SIL really does: a sample's sample time is 1 ms
+/// (one plant tick) after the previous one, or the same (a resend, after 20 ms); the
+/// receive time elapsed can be near zero for such a step: in lockstep the next sample
+/// follows our command after one round trip (tens of us), and in real time frames queued
+/// behind a stalled plant, bridge or host arrive in a burst (each 1 ms of sample time
+/// apart, microseconds of receive time). So a legitimate sample is ahead of "elapsed" by
+/// at most 1 ms per transfer since the last accepted one: 1 ms, plus 1 ms for each transfer
+/// lost in the burst. 5 ms takes a burst with 4 consecutive losses (at 1 % loss, 1e-8 per
+/// frame); a stamp rejected wrongly costs at most the 16 ms window (then any time is taken
+/// again), far under the 50 ms sensor-loss failsafe. A corrupted or spoofed stamp accepted
+/// despite it is at most 16 ms + 5 ms ahead, instead of up to 2^56 us.
+inline constexpr std::uint64_t kVehicleStateFdSampleTimeAheadMarginUs = 5000;
 
 /// Plausibility limits of a sample (the encoder sends NaN outside them, the receiver
 /// rejects outside them): a 2000 deg/s gyro range, a 1 km flight area, 100 m/s; roll and
@@ -55,7 +82,7 @@ struct VehicleStateFdEncodeReport {
   bool sample_time_clamped = false;   ///< sample_time_us above 2^56 - 1: sent as 2^56 - 1
 };
 
-/// Sender side: one frame. Angles are wrapped to [-pi, pi] first; each value is rounded
+/// Sender side: one frame (CRC included). Angles are wrapped to [-pi, pi] first; each value is rounded
 /// to float32 exactly as static_cast<float> does (so a float receiver sees what
 /// fc::cast_state<float> gives in process). Returns false (out untouched) only for an
 /// invalid node ID. transfer_id is taken mod 32.
@@ -63,25 +90,34 @@ bool encode_vehicle_state_fd(const VehicleState<double>& state, std::uint64_t sa
                              std::uint8_t transfer_id, std::uint8_t source_node_id, CanAnyFrame& out,
                              VehicleStateFdEncodeReport* report = nullptr);
 
+/// Rewrites the frame CRC (bytes 55..56) of a 64-byte VehicleStateFD frame from its other
+/// bytes: for test tools (can_inject, tests) that edit a frame on purpose and want it
+/// judged on what they edited, not rejected as bad_crc. Does nothing to a shorter frame.
+void reseal_vehicle_state_fd(CanAnyFrame& frame);
+
 struct VehicleStateFdReceiverCounters {
   std::uint32_t accepted = 0;          ///< valid transfers (accept() returned true)
   std::uint32_t repeated_samples = 0;  ///< of those: same sample time as the previous one (a retransmission)
   // Frames rejected, each under exactly one reason, in the order checked (except that
-  // invalid_value is checked before sample_time_backwards; vehicle_state_fd_receiver.cpp):
+  // invalid_value is checked before the sample-time rules; vehicle_state_fd_receiver.cpp):
   std::uint32_t not_extended = 0;           ///< 11-bit frame
   std::uint32_t unknown_id = 0;             ///< not a message frame of data type 20401
   std::uint32_t wrong_source_node = 0;      ///< from another node
   std::uint32_t not_fd = 0;                 ///< a classic frame with this ID
   std::uint32_t wrong_length = 0;           ///< FD length other than 64
   std::uint32_t not_single_frame = 0;       ///< tail byte not start=1, end=1, toggle=0
+  std::uint32_t bad_crc = 0;                ///< frame CRC (bytes 55..56) does not match the frame
   std::uint32_t duplicate_transfer_id = 0;  ///< same transfer ID as the last accepted one
   std::uint32_t stale_transfer_id = 0;      ///< 1..15 behind the last accepted one (mod 32)
   std::uint32_t sample_time_backwards = 0;  ///< sample time older than the last accepted one (in the window)
   std::uint32_t invalid_value = 0;          ///< a NaN, infinity or value outside the limits
+  /// sample time ahead of the last accepted one by more than the receive time elapsed +
+  /// kVehicleStateFdSampleTimeAheadMarginUs (in the window)
+  std::uint32_t sample_time_ahead = 0;
 
   constexpr std::uint32_t rejected() const {
-    return not_extended + unknown_id + wrong_source_node + not_fd + wrong_length + not_single_frame +
-           duplicate_transfer_id + stale_transfer_id + sample_time_backwards + invalid_value;
+    return not_extended + unknown_id + wrong_source_node + not_fd + wrong_length + not_single_frame + bad_crc +
+           duplicate_transfer_id + stale_transfer_id + sample_time_backwards + invalid_value + sample_time_ahead;
   }
 };
 
@@ -112,8 +148,8 @@ class BasicVehicleStateFdReceiver {
   bool latest_is_repeat() const { return latest_is_repeat_; }
 
   /// The frame of the last accept() call, when it was rejected only for an invalid value
-  /// (a sensor fault, not a transport fault) and its sample time is not behind the last
-  /// accepted one: its sample time and transfer ID, so that a consumer that runs on the
+  /// (a sensor fault, not a transport fault) and its sample time is neither behind the last
+  /// accepted one nor too far ahead of it (the sample-time rules): its sample time and transfer ID, so that a consumer that runs on the
   /// sender's clock (the lockstep SIL) still ticks, on the last good sample.
   struct InvalidSample {
     bool present = false;

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/protocol/transfer_crc.hpp"
 #include "firmware/protocol/vehicle_state_common.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
 
@@ -28,7 +29,28 @@ constexpr std::size_t fd_value_bit(std::size_t i) { return (kFdFirstValueByte + 
 static_assert(kFdFirstValueByte * 8U == 56U, "sample_time_us is a uint56");
 static_assert(kFdFirstValueByte + 4U * kVehicleStateValueCount == kVehicleStateFdPayloadBytes,
               "the payload is 7 + 12 x 4 bytes");
-static_assert(kVehicleStateFdPayloadBytes < kFdTailByte, "zero padding between payload and tail byte");
+static_assert(kVehicleStateFdCrcFirstByte == kVehicleStateFdPayloadBytes, "the CRC follows the payload");
+static_assert(kVehicleStateFdCrcFirstByte + 2U < kFdTailByte, "zero padding between the CRC and the tail byte");
+
+/// The frame CRC of a 64-byte frame (vehicle_state_fd.hpp): seeded with the signature, over
+/// every byte but the two CRC bytes, in order.
+constexpr std::uint16_t fd_frame_crc(const std::uint8_t* data) {
+  TransferCrc crc;
+  crc.add_signature(kVehicleStateFdSignature);
+  crc.add(data, kVehicleStateFdCrcFirstByte);
+  constexpr std::size_t after_crc = kVehicleStateFdCrcFirstByte + 2U;
+  crc.add(data + after_crc, kVehicleStateFdLength - after_crc);
+  return crc.value();
+}
+constexpr std::uint16_t fd_stored_crc(const std::uint8_t* data) {
+  return static_cast<std::uint16_t>(data[kVehicleStateFdCrcFirstByte] |
+                                    (static_cast<unsigned>(data[kVehicleStateFdCrcFirstByte + 1U]) << 8U));
+}
+constexpr void fd_store_crc(std::uint8_t* data) {
+  const std::uint16_t crc = fd_frame_crc(data);
+  data[kVehicleStateFdCrcFirstByte] = static_cast<std::uint8_t>(crc & 0xFFU);
+  data[kVehicleStateFdCrcFirstByte + 1U] = static_cast<std::uint8_t>(crc >> 8U);
+}
 
 /// |value i| must not exceed entry i (wire order, vehicle_state_common.hpp). The yaw
 /// entry holds for every wrapped angle; it is here so the receiver checks it too.

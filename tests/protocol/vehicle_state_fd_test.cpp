@@ -20,6 +20,7 @@
 #include "firmware/protocol/dronecan_id.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/tail_byte.hpp"
+#include "firmware/protocol/transfer_crc.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "firmware/protocol/vehicle_state_common.hpp"
 #include "state_fixtures.hpp"
@@ -53,8 +54,17 @@ std::uint64_t wire_sample_time(const CanAnyFrame& f) {
   for (std::size_t b = 0; b < 7; ++b) t |= static_cast<std::uint64_t>(f.data[b]) << (8U * b);
   return t;
 }
+/// Edits value i and rewrites the frame CRC, so that the receiver judges the value.
 void set_value_bits(CanAnyFrame& f, std::size_t i, std::uint32_t bits) {
   for (std::size_t b = 0; b < 4; ++b) f.data[7 + 4 * i + b] = static_cast<std::uint8_t>(bits >> (8U * b));
+  reseal_vehicle_state_fd(f);
+}
+/// The frame CRC recomputed from the layout of docs/can-protocol.md with the generic
+/// helper: signature, bytes 0..54, bytes 57..63.
+std::uint16_t expected_frame_crc(const CanAnyFrame& f) {
+  std::vector<std::uint8_t> covered(f.data.begin(), f.data.begin() + 55);
+  covered.insert(covered.end(), f.data.begin() + 57, f.data.begin() + 64);
+  return transfer_crc(kVehicleStateFdSignature, covered.data(), covered.size());
 }
 
 std::uint32_t bits_of(float x) { return std::bit_cast<std::uint32_t>(x); }
@@ -117,6 +127,18 @@ TEST(VehicleStateFdDsdl, DefinitionFillsTheStatedPayload) {
   EXPECT_EQ(kVehicleStateFdPayloadBytes, 7U + 12U * 4U);
   EXPECT_LT(kVehicleStateFdPayloadBytes, kVehicleStateFdLength);  // room for the tail byte
   EXPECT_TRUE(is_valid_fd_length(kVehicleStateFdLength));
+  // The frame CRC and the tail byte fit in the spare bytes.
+  EXPECT_EQ(kVehicleStateFdCrcFirstByte, kVehicleStateFdPayloadBytes);
+  EXPECT_LT(kVehicleStateFdCrcFirstByte + 2U, kVehicleStateFdLength - 1U);
+}
+
+TEST(VehicleStateFdDsdl, SignatureFollowsFromTheDsdlFile) {
+  const std::string file_name = std::to_string(kVehicleStateFdDataTypeId) + ".VehicleStateFD.uavcan";
+  const std::string source = protocol_test::read_file(std::string(FC_PROTOCOL_DSDL_DIR) + "/ppcfc/" + file_name);
+  ASSERT_FALSE(source.empty());
+  const auto fields = protocol_test::parse_dsdl_fields(source);
+  EXPECT_EQ(protocol_test::crc64_we(protocol_test::normalised_definition("ppcfc.VehicleStateFD", fields)),
+            kVehicleStateFdSignature);
 }
 
 // --- Encoder ------------------------------------------------------------------------
@@ -151,7 +173,22 @@ TEST(VehicleStateFdEncoder, PaddingIsZero) {
   VehicleState<double> s = sample_state();
   s.body_rate_rad_s[2] = kNan;  // the last value, next to the padding, as the NaN pattern
   const CanAnyFrame f = fd_frame(s, kVehicleStateFdMaxSampleTimeUs, 31);
-  for (std::size_t b = 55; b < 63; ++b) EXPECT_EQ(f.data[b], 0) << b;
+  for (std::size_t b = 57; b < 63; ++b) EXPECT_EQ(f.data[b], 0) << b;
+}
+
+TEST(VehicleStateFdEncoder, FrameCrcCoversEveryOtherByte) {
+  for (std::uint8_t tid = 0; tid < 32; ++tid) {
+    const CanAnyFrame f = fd_frame(other_state(), 123'456'789U + tid, tid);
+    const std::uint16_t crc = expected_frame_crc(f);
+    EXPECT_EQ(f.data[55], crc & 0xFFU) << int{tid};  // little-endian
+    EXPECT_EQ(f.data[56], crc >> 8U) << int{tid};
+  }
+  // reseal_vehicle_state_fd() writes what the encoder writes.
+  CanAnyFrame f = fd_frame(sample_state(), 42, 3);
+  const CanAnyFrame encoded = f;
+  f.data[55] ^= 0xFFU;
+  reseal_vehicle_state_fd(f);
+  EXPECT_EQ(f.data, encoded.data);
 }
 
 TEST(VehicleStateFdEncoder, SampleTimeIsAUint56LittleEndian) {
@@ -645,14 +682,129 @@ TEST_F(FdReceiver, AfterTheWindowAnySampleTimeIsTaken) {
 }
 
 TEST_F(FdReceiver, OneFarFutureStampDoesNotLockTheReceiverOut) {
-  // A spoofed or corrupted frame with the largest sample time is valid on its own...
-  ASSERT_TRUE(rx_.accept(fd_frame(other_state(), kVehicleStateFdMaxSampleTimeUs, 11), t_us_ + kTick_us));
+  // A spoofed or corrupted frame with the largest sample time and a valid CRC, arriving
+  // after the window (inside it, sample_time_ahead refuses it), is valid on its own...
+  ASSERT_TRUE(rx_.accept(fd_frame(other_state(), kVehicleStateFdMaxSampleTimeUs, 11), t_us_ + 16 * kTick_us));
   // ... the true sender's next samples are behind it: refused inside the window,
-  EXPECT_FALSE(rx_.accept(fd_frame(sample_state(), kGoodSampleTime_us + 2 * kTick_us, 12), t_us_ + 2 * kTick_us));
+  EXPECT_FALSE(rx_.accept(fd_frame(sample_state(), kGoodSampleTime_us + 17 * kTick_us, 12), t_us_ + 17 * kTick_us));
   EXPECT_EQ(rx_.counters().sample_time_backwards, 1U);
   // ... and taken once the window since the last accepted sample has passed.
-  EXPECT_TRUE(rx_.accept(fd_frame(sample_state(), kGoodSampleTime_us + 17 * kTick_us, 13), t_us_ + 17 * kTick_us));
-  EXPECT_EQ(rx_.latest_sample_time_us(), kGoodSampleTime_us + 17 * kTick_us);
+  EXPECT_TRUE(rx_.accept(fd_frame(sample_state(), kGoodSampleTime_us + 32 * kTick_us, 13), t_us_ + 32 * kTick_us));
+  EXPECT_EQ(rx_.latest_sample_time_us(), kGoodSampleTime_us + 32 * kTick_us);
+}
+
+// --- Frame CRC -----------------------------------------------------------------------
+
+TEST_F(FdReceiver, BadCrc) {
+  CanAnyFrame f = next_frame();
+  f.data[55] ^= 0x01U;
+  EXPECT_FALSE(rx_.accept(f, t_us_ + kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::bad_crc);
+}
+
+TEST_F(FdReceiver, EverySingleBitFlipBeforeTheTailByteIsABadCrc) {
+  // What the fault bridge's --corrupt-payload does (one bit in bytes 0..62), every bit;
+  // among them the 2^55 us sample-time flip that made a sample valid before.
+  for (std::size_t bit = 0; bit < 63U * 8U; ++bit) {
+    CanAnyFrame f = next_frame();
+    f.data[bit / 8U] = static_cast<std::uint8_t>(f.data[bit / 8U] ^ (1U << (bit % 8U)));
+    EXPECT_FALSE(rx_.accept(f, t_us_ + kTick_us)) << bit;
+  }
+  EXPECT_EQ(rx_.counters().bad_crc, 63U * 8U);
+  EXPECT_EQ(rx_.counters().rejected(), 63U * 8U);
+  expect_unchanged();
+}
+
+TEST_F(FdReceiver, TheCrcCoversTheTransferId) {
+  CanAnyFrame f = next_frame();
+  f.data[63] ^= 0x01U;  // transfer ID 11 -> 10: a duplicate, if the CRC did not cover it
+  EXPECT_FALSE(rx_.accept(f, t_us_ + kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::bad_crc);
+}
+
+TEST_F(FdReceiver, TheCrcIsSeededWithTheSignature) {
+  // A frame of the same layout whose CRC was computed without the signature (another
+  // definition of the type) is refused.
+  CanAnyFrame f = next_frame();
+  std::vector<std::uint8_t> covered(f.data.begin(), f.data.begin() + 55);
+  covered.insert(covered.end(), f.data.begin() + 57, f.data.begin() + 64);
+  const std::uint16_t unseeded = crc16_ccitt_false(covered.data(), covered.size());
+  f.data[55] = static_cast<std::uint8_t>(unseeded & 0xFFU);
+  f.data[56] = static_cast<std::uint8_t>(unseeded >> 8U);
+  EXPECT_FALSE(rx_.accept(f, t_us_ + kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::bad_crc);
+}
+
+TEST_F(FdReceiver, CrcIsCheckedAfterTheTailByteAndBeforeTheTransferId) {
+  CanAnyFrame toggled = next_frame();
+  toggled.data[63] = static_cast<std::uint8_t>(toggled.data[63] | 0x20U);  // toggle set, CRC now wrong too
+  EXPECT_FALSE(rx_.accept(toggled, t_us_ + kTick_us));
+  EXPECT_EQ(rx_.counters().not_single_frame, 1U);
+  CanAnyFrame duplicate = fd_frame(other_state(), kGoodSampleTime_us + kTick_us, 10);
+  duplicate.data[20] ^= 0x10U;
+  EXPECT_FALSE(rx_.accept(duplicate, t_us_ + kTick_us));
+  EXPECT_EQ(rx_.counters().bad_crc, 1U);
+  EXPECT_EQ(rx_.counters().duplicate_transfer_id, 0U);
+  EXPECT_EQ(rx_.counters().rejected(), 2U);
+  expect_unchanged();
+}
+
+// --- Sample time ahead -----------------------------------------------------------------
+
+TEST_F(FdReceiver, SampleTimeAheadByElapsedPlusMarginIsTheLastAccepted) {
+  // 3 ms of receive time: up to 3 ms + 5 ms of sample time ahead is taken.
+  const std::uint64_t limit = kGoodSampleTime_us + 3 * kTick_us + kVehicleStateFdSampleTimeAheadMarginUs;
+  EXPECT_TRUE(rx_.accept(fd_frame(other_state(), limit, 11), t_us_ + 3 * kTick_us));
+  EXPECT_EQ(rx_.latest_sample_time_us(), limit);
+  EXPECT_EQ(rx_.counters().rejected(), 0U);
+}
+
+TEST_F(FdReceiver, SampleTimeAheadOneMicrosecondBeyondIsRejected) {
+  const std::uint64_t limit = kGoodSampleTime_us + 3 * kTick_us + kVehicleStateFdSampleTimeAheadMarginUs;
+  EXPECT_FALSE(rx_.accept(fd_frame(other_state(), limit + 1, 11), t_us_ + 3 * kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::sample_time_ahead);
+  EXPECT_FALSE(rx_.latest_invalid_sample().present);
+}
+
+TEST_F(FdReceiver, TheCorruptedStampOfTheFaultTableIsSampleTimeAhead) {
+  // The 2^55 us jump of docs/reliability.md, with a valid CRC (a faulty sender).
+  EXPECT_FALSE(rx_.accept(fd_frame(other_state(), kGoodSampleTime_us + (std::uint64_t{1} << 55U), 11),
+                          t_us_ + kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::sample_time_ahead);
+  // The true sender's next sample is taken at once: nothing was locked out.
+  EXPECT_TRUE(rx_.accept(fd_frame(other_state(), kGoodSampleTime_us + 2 * kTick_us, 12), t_us_ + 2 * kTick_us));
+}
+
+TEST_F(FdReceiver, ABurstOfSamplesWithNoReceiveTimeBetweenIsTaken) {
+  // Frames queued behind a stall arrive microseconds apart, 1 ms of sample time apart,
+  // and with one of them lost: each is at most 2 ms ahead of "elapsed".
+  std::uint64_t t = t_us_ + 30 * kTick_us;  // after the window: the first is taken anyway
+  std::uint64_t sample = kGoodSampleTime_us + 30 * kTick_us;
+  std::uint8_t tid = 11;
+  for (int k = 0; k < 12; ++k) {
+    ASSERT_TRUE(rx_.accept(fd_frame(other_state(), sample, tid), t)) << k;
+    t += 5;
+    sample += (k == 6 ? 2 : 1) * kTick_us;
+    tid = next_transfer_id(k == 6 ? next_transfer_id(tid) : tid);
+  }
+  EXPECT_EQ(rx_.counters().rejected(), 0U);
+}
+
+TEST_F(FdReceiver, AfterTheWindowAnySampleTimeAheadIsTaken) {
+  const std::uint64_t far = kGoodSampleTime_us + 60'000 * kTick_us;
+  EXPECT_FALSE(rx_.accept(fd_frame(other_state(), far, 11), t_us_ + 15'999));
+  EXPECT_EQ(rx_.counters().sample_time_ahead, 1U);
+  EXPECT_TRUE(rx_.accept(fd_frame(other_state(), far, 11), t_us_ + 16'000));
+  EXPECT_EQ(rx_.latest_sample_time_us(), far);
+}
+
+TEST_F(FdReceiver, InvalidValueIsCheckedBeforeSampleTimeAhead) {
+  CanAnyFrame f = fd_frame(other_state(), kGoodSampleTime_us + 100 * kTick_us, 11);  // ahead
+  set_value_bits(f, 3, 0x7FC00000U);                                                // and NaN
+  EXPECT_FALSE(rx_.accept(f, t_us_ + kTick_us));
+  expect_one_rejection(&VehicleStateFdReceiverCounters::invalid_value);
+  // Not a tick on the sender's clock either: its time is not trusted.
+  EXPECT_FALSE(rx_.latest_invalid_sample().present);
 }
 
 TEST_F(FdReceiver, AnInvalidValueLeavesItsSampleTimeAndTransferId) {
@@ -737,13 +889,18 @@ TEST_F(FdReceiver, EveryFrameIsCountedExactlyOnce) {
     t += next() % 3000U;
     sample += next() % 3U;
     CanAnyFrame f = fd_frame(other_state(), sample - next() % 2U, static_cast<std::uint8_t>(tid + next() % 3U));
-    switch (next() % 8U) {
+    switch (next() % 10U) {
       case 0: f.extended = (next() % 2U) == 0U; break;
       case 1: f.id ^= 1U << (next() % 30U); break;
       case 2: f.fd = (next() % 2U) == 0U; break;
       case 3: f.length = static_cast<std::uint8_t>(next() % 70U); break;
       case 4: f.data[63] ^= static_cast<std::uint8_t>(1U << (5U + next() % 3U)); break;
-      case 5: f.data[7U + next() % 48U] = static_cast<std::uint8_t>(next()); break;
+      case 5: f.data[7U + next() % 48U] = static_cast<std::uint8_t>(next()); break;  // bad_crc, mostly
+      case 6:  // damaged behind a valid CRC: judged on its values
+        f.data[7U + next() % 48U] = static_cast<std::uint8_t>(next());
+        reseal_vehicle_state_fd(f);
+        break;
+      case 7: f = fd_frame(other_state(), sample + next() % 20000U, f.data[63] & 0x1FU); break;  // maybe ahead
       default: break;
     }
     rx_.accept(f, t);
@@ -753,10 +910,13 @@ TEST_F(FdReceiver, EveryFrameIsCountedExactlyOnce) {
   }
   const VehicleStateFdReceiverCounters& c = rx_.counters();
   const std::uint32_t sum = c.not_extended + c.unknown_id + c.wrong_source_node + c.not_fd + c.wrong_length +
-                            c.not_single_frame + c.duplicate_transfer_id + c.stale_transfer_id +
-                            c.sample_time_backwards + c.invalid_value;
+                            c.not_single_frame + c.bad_crc + c.duplicate_transfer_id + c.stale_transfer_id +
+                            c.sample_time_backwards + c.invalid_value + c.sample_time_ahead;
   EXPECT_EQ(c.rejected(), sum);
   EXPECT_GT(c.accepted, 1U);
+  EXPECT_GT(c.bad_crc, 0U);
+  EXPECT_GT(c.invalid_value, 0U);
+  EXPECT_GT(c.sample_time_ahead, 0U);
   // Whatever was accepted last is finite and within the limits.
   for (const float v : flatten_state(rx_.latest_state())) EXPECT_TRUE(std::isfinite(v));
 }
