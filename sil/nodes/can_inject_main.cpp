@@ -109,7 +109,12 @@ void fd_round(Batch& b, int round, std::uint8_t& tid, std::uint64_t& sample_us) 
   CanAnyFrame far = fd_state(s, sample_us + 1000, next);
   const auto x_bits = std::bit_cast<std::uint32_t>(static_cast<float>(2.0 * fc::protocol::VehicleStateFdLimits::kPositionM));
   for (std::size_t k = 0; k < 4; ++k) far.data[7 + k] = static_cast<std::uint8_t>(x_bits >> (8U * k));
+  fc::protocol::reseal_vehicle_state_fd(far);  // a valid CRC: judged on its value
   b.add(far);                                                                      // out of range
+  CanAnyFrame flipped = fd_state(s, sample_us + 1000, next);
+  flipped.data[6] ^= 0x80U;                                                        // sample time + 2^55 us:
+  b.add(flipped);                                                                  // bad CRC
+  b.add(fd_state(s, sample_us + 1'000'000, next));                                 // sample time 1 s ahead
   b.add(fd_state(s, sample_us - 500, next));                                       // sample time backwards
   tid = next;
   b.add(fd_state(s, sample_us, tid));                                              // repeated sample (valid)
@@ -210,11 +215,11 @@ int accounting(fc::hal::linux_host::SocketCanBus& bus, int count) {
               refused);
   std::printf(" \"fd\": {\"accepted\": %u, \"repeated_samples\": %u, \"rejected\": %u, \"expected\": {\"not_extended\": %u,"
               " \"unknown_id\": %u, \"wrong_source_node\": %u, \"not_fd\": %u, \"wrong_length\": %u, \"not_single_frame\": %u,"
-              " \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u, \"sample_time_backwards\": %u,"
-              " \"invalid_value\": %u}},\n",
+              " \"bad_crc\": %u, \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u,"
+              " \"sample_time_backwards\": %u, \"invalid_value\": %u, \"sample_time_ahead\": %u}},\n",
               f.accepted, f.repeated_samples, f.rejected(), f.not_extended, f.unknown_id, f.wrong_source_node, f.not_fd,
-              f.wrong_length, f.not_single_frame, f.duplicate_transfer_id, f.stale_transfer_id, f.sample_time_backwards,
-              f.invalid_value);
+              f.wrong_length, f.not_single_frame, f.bad_crc, f.duplicate_transfer_id, f.stale_transfer_id,
+              f.sample_time_backwards, f.invalid_value, f.sample_time_ahead);
   std::printf(" \"classic\": {\"accepted\": %u, \"rejected\": %u, \"expected\": {\"not_extended\": %u, \"unknown_id\": %u,"
               " \"wrong_source_node\": %u, \"wrong_dlc\": %u, \"missing_start\": %u, \"wrong_toggle\": %u,"
               " \"missing_frame\": %u, \"malformed_transfer\": %u, \"transfer_timeout\": %u, \"bad_crc\": %u,"

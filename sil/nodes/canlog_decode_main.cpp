@@ -102,8 +102,9 @@ int main(int argc, char** argv) {
               " \"wrong_toggle\": %u, \"missing_frame\": %u, \"malformed_transfer\": %u, \"bad_crc\": %u,"
               " \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u, \"invalid_value\": %u, \"fd_frame\": %llu},\n"
               " \"fd_state_rejected_by_reason\": {\"wrong_source_node\": %u, \"not_fd\": %u, \"wrong_length\": %u,"
-              " \"not_single_frame\": %u, \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u,"
-              " \"sample_time_backwards\": %u, \"invalid_value\": %u}, \"fd_repeated_samples\": %u,\n"
+              " \"not_single_frame\": %u, \"bad_crc\": %u, \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u,"
+              " \"sample_time_backwards\": %u, \"invalid_value\": %u, \"sample_time_ahead\": %u},"
+              " \"fd_repeated_samples\": %u,\n"
               " \"commands_ok\": %llu, \"commands_rejected\": %llu, \"ticks\": %llu, \"frames_per_tick\": %.4f,"
               " \"fd_data_bit_rate\": %.0f, \"worst_case_us_per_tick\": %.2f, \"bus_load_pct\": %.2f,"
               " \"recording_wall_s\": %.3f}\n",
@@ -111,8 +112,8 @@ int main(int argc, char** argv) {
               c.rejected() + static_cast<std::uint32_t>(classic_state_fd_frames) + cf.rejected(), c.wrong_source_node,
               c.wrong_dlc, c.missing_start, c.wrong_toggle, c.missing_frame, c.malformed_transfer, c.bad_crc,
               c.duplicate_transfer_id, c.stale_transfer_id, c.invalid_value, classic_state_fd_frames,
-              cf.wrong_source_node, cf.not_fd, cf.wrong_length, cf.not_single_frame, cf.duplicate_transfer_id,
-              cf.stale_transfer_id, cf.sample_time_backwards, cf.invalid_value, cf.repeated_samples, commands_ok,
+              cf.wrong_source_node, cf.not_fd, cf.wrong_length, cf.not_single_frame, cf.bad_crc, cf.duplicate_transfer_id,
+              cf.stale_transfer_id, cf.sample_time_backwards, cf.invalid_value, cf.sample_time_ahead, cf.repeated_samples, commands_ok,
               commands_rejected, ticks, per_tick, fc::protocol::kSilFdDataBitRateBps, us_per_tick, us_per_tick / 10.0,
               t_first >= 0 ? t_last - t_first : 0.0);
   return 0;

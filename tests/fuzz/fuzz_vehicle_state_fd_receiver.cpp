@@ -8,6 +8,11 @@
 //     frame was a 64-byte FD frame; repeated_samples never exceeds accepted;
 //   - latest_invalid_sample() is present only after a frame rejected for an invalid value;
 //   - the float and the double receiver take the same decisions (same counters);
+//   - an accepted frame carries a valid frame CRC, and a frame counted as bad_crc an
+//     invalid one (judged by reseal_vehicle_state_fd, the encoder's side);
+//   - inside the transfer-ID window an accepted sample time is neither behind the last
+//     accepted one nor ahead of it by more than the receive time elapsed + the margin, and
+//     so is a recorded latest_invalid_sample();
 //   - round trip: re-encoding an accepted sample (encode_vehicle_state_fd) with its sample
 //     time and transfer ID gives a frame the receiver decodes to the same values.
 #include <cmath>
@@ -54,18 +59,39 @@ struct Snapshot {
   }
 };
 
+bool crc_valid(const CanAnyFrame& frame) {
+  CanAnyFrame sealed = frame;
+  reseal_vehicle_state_fd(sealed);
+  return sealed.data == frame.data;
+}
+
+/// The sample-time rules, for a sample time the receiver took (or recorded as invalid).
 template <typename T>
-bool feed(BasicVehicleStateFdReceiver<T>& rx, const CanAnyFrame& frame, std::uint64_t t_us) {
+bool sample_time_plausible(const Snapshot<T>& before, std::uint32_t window_us, std::uint64_t sample_us,
+                           std::uint64_t t_us) {
+  if (!before.has_state || t_us - before.receive_us >= window_us) return true;
+  return sample_us >= before.sample_us &&
+         sample_us - before.sample_us <= (t_us - before.receive_us) + kVehicleStateFdSampleTimeAheadMarginUs;
+}
+
+template <typename T>
+bool feed(BasicVehicleStateFdReceiver<T>& rx, const CanAnyFrame& frame, std::uint64_t t_us, std::uint32_t window_us) {
   const Snapshot<T> before(rx);
   const VehicleStateFdReceiverCounters cb = rx.counters();
   const bool accepted = rx.accept(frame, t_us);
   const VehicleStateFdReceiverCounters& c = rx.counters();
+  if (c.bad_crc != cb.bad_crc) FUZZ_CHECK(frame.length == kVehicleStateFdLength && !crc_valid(frame));
+  if (rx.latest_invalid_sample().present) {
+    FUZZ_CHECK(sample_time_plausible(before, window_us, rx.latest_invalid_sample().sample_time_us, t_us));
+  }
   FUZZ_CHECK(c.accepted + c.rejected() == cb.accepted + cb.rejected() + 1U);
   FUZZ_CHECK(c.repeated_samples <= c.accepted);
   FUZZ_CHECK(!rx.latest_invalid_sample().present || c.invalid_value == cb.invalid_value + 1U);
   if (accepted) {
     FUZZ_CHECK(c.accepted == cb.accepted + 1U);
     FUZZ_CHECK(frame.fd && frame.extended && frame.length == kVehicleStateFdLength);
+    FUZZ_CHECK(crc_valid(frame));
+    FUZZ_CHECK(sample_time_plausible(before, window_us, rx.latest_sample_time_us(), t_us));
     FUZZ_CHECK(rx.has_state() && rx.latest_timestamp_us() == t_us);
     check_in_limits(rx.latest_state());
   } else {
@@ -114,13 +140,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fc::fuzz::FuzzInput in(data, size);
   VehicleStateFdReceiverConfig config;
   if (in.take_bool()) config.transfer_id_timeout_us = in.take<std::uint16_t>();
+  // With a random frame CRC almost nothing gets past bad_crc: in this mode every 64-byte
+  // frame gets its CRC rewritten first, so the fuzzer reaches the value and sample-time
+  // checks behind it (the other mode keeps the CRC check itself under test).
+  const bool reseal = in.take_bool();
   BasicVehicleStateFdReceiver<float> rx_float(config);
   BasicVehicleStateFdReceiver<double> rx_double(config);
   fc::fuzz::FrameStream stream(in, fc::fuzz::kFdData);
   fc::fuzz::StreamFrame sf;
   while (stream.next(sf)) {
-    const bool a = feed(rx_float, sf.frame, sf.time_us);
-    const bool b = feed(rx_double, sf.frame, sf.time_us);
+    if (reseal) reseal_vehicle_state_fd(sf.frame);
+    const bool a = feed(rx_float, sf.frame, sf.time_us, config.transfer_id_timeout_us);
+    const bool b = feed(rx_double, sf.frame, sf.time_us, config.transfer_id_timeout_us);
     FUZZ_CHECK(a == b);
     FUZZ_CHECK(same_counters(rx_float.counters(), rx_double.counters()));
     if (b) check_round_trip(rx_double);

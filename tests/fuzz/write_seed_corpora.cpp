@@ -141,9 +141,10 @@ void classic_receiver_corpus(const fs::path& root) {
 
 void fd_receiver_corpus(const fs::path& root) {
   CorpusWriter w(root, "vehicle_state_fd_receiver");
-  for (int variant = 0; variant < 12; ++variant) {
+  for (int variant = 0; variant < 15; ++variant) {
     std::string s;
-    s.push_back(0);  // default config
+    s.push_back(0);                               // default config
+    s.push_back(variant >= 13 ? 1 : 0);           // reseal mode: the frames' CRCs rewritten by the harness
     const int transfers = 2 + variant % 3;
     for (int k = 0; k < transfers; ++k) {
       fc::VehicleState<double> state = helix_state(variant * 5 + k);
@@ -154,10 +155,14 @@ void fd_receiver_corpus(const fs::path& root) {
       if (variant == 6 && k == 1) sample_us = 500;  // sample time backwards
       if (variant == 7 && k == 1) sample_us = 1000;  // a repeated sample
       if (variant == 8) sample_us = kVehicleStateFdMaxSampleTimeUs - 5 + static_cast<std::uint64_t>(k);
+      // Sample time ahead by more than elapsed + margin (rejected), then within it (taken).
+      if (variant == 14) sample_us = k == 1 ? 1000U + 1000U + kVehicleStateFdSampleTimeAheadMarginUs + 1U : 1000U * (k + 1U);
       CanAnyFrame f;
       encode_vehicle_state_fd(state, sample_us, tid, kPlantNodeId, f);
       if (variant == 9 && k == 1) f.fd = false;
       if (variant == 10 && k == 1) f.length = 48;
+      if (variant == 12 && k == 1) f.data[6] ^= 0x80U;  // one bit flipped: bad_crc
+      if (variant == 13 && k == 1) f.data[7] ^= 0x01U;  // the same behind a rewritten CRC: taken
       append_record(s, f, 1000, fc::fuzz::kFdData);
       if (variant == 11) {
         const CanFrame cmd = encode_raw_command(fc::RotorCommand<float>{}, RawCommandScaling{}, 0, kFlightControllerNodeId);

@@ -209,13 +209,14 @@ check("c1: both flight controllers bound before the injection", status.get("c1_b
 rounds = inj.get("rounds", 0)
 # What each round sends by design (can_inject_main.cpp, fd_round / classic_round).
 designed = {"fd": {"accepted": 2, "not_fd": 1, "wrong_length": 1, "not_single_frame": 1, "duplicate_transfer_id": 1,
-                   "stale_transfer_id": 1, "sample_time_backwards": 1, "invalid_value": 2},
+                   "stale_transfer_id": 1, "sample_time_backwards": 1, "invalid_value": 2, "bad_crc": 1,
+                   "sample_time_ahead": 1},
             "classic": {"accepted": 2, "wrong_dlc": 1, "bad_crc": 1, "wrong_toggle": 3, "missing_frame": 2,
                         "duplicate_transfer_id": 1, "stale_transfer_id": 1, "invalid_value": 2}}
 check("c1: injector sent every frame", status.get("c1_inject") == 0 and inj.get("frames_refused") == 0 and inj.get("frames_sent", 0) > 0,
       "sent %s refused %s" % (inj.get("frames_sent"), inj.get("frames_refused")))
-for fmt, needed in (("fd", ("not_fd", "wrong_length", "not_single_frame", "duplicate_transfer_id", "stale_transfer_id",
-                            "sample_time_backwards", "invalid_value")),
+for fmt, needed in (("fd", ("not_fd", "wrong_length", "not_single_frame", "bad_crc", "duplicate_transfer_id",
+                            "stale_transfer_id", "sample_time_backwards", "invalid_value", "sample_time_ahead")),
                     ("classic", ("wrong_dlc", "bad_crc", "wrong_toggle", "missing_frame", "duplicate_transfer_id",
                                  "stale_transfer_id", "invalid_value"))):
     fj, model = load("c1", fmt, "fc_node.json"), inj.get(fmt, {})

@@ -88,10 +88,12 @@ class StateLink {
       const auto& c = fd_.counters();
       return std::fprintf(f,
                    "\"rejected\": {\"not_extended\": %u, \"unknown_id\": %u, \"wrong_source_node\": %u, \"not_fd\": %u,"
-                   " \"wrong_length\": %u, \"not_single_frame\": %u, \"duplicate_transfer_id\": %u,"
-                   " \"stale_transfer_id\": %u, \"sample_time_backwards\": %u, \"invalid_value\": %u}",
+                   " \"wrong_length\": %u, \"not_single_frame\": %u, \"bad_crc\": %u, \"duplicate_transfer_id\": %u,"
+                   " \"stale_transfer_id\": %u, \"sample_time_backwards\": %u, \"invalid_value\": %u,"
+                   " \"sample_time_ahead\": %u}",
                    c.not_extended, c.unknown_id, c.wrong_source_node, c.not_fd, c.wrong_length, c.not_single_frame,
-                   c.duplicate_transfer_id, c.stale_transfer_id, c.sample_time_backwards, c.invalid_value) >= 0;
+                   c.bad_crc, c.duplicate_transfer_id, c.stale_transfer_id, c.sample_time_backwards, c.invalid_value,
+                   c.sample_time_ahead) >= 0;
     }
     const auto& c = classic_.counters();
     return std::fprintf(f,
