@@ -9,9 +9,9 @@
 //
 // Frame: extended ID make_message_id(kVehicleStatePriority, kVehicleStateFdDataTypeId,
 // source), FD format with bit-rate switching, length 64 (DLC 15). DroneCAN on CAN FD
-// (specification 4.4): single-frame transfer, no transfer CRC, payload from byte 0,
-// zero padding to the quantised length, tail byte (start 1, end 1, toggle 0, transfer ID)
-// in the last byte:
+// (specification 4.4): single-frame transfer, payload from byte 0, zero padding to the
+// quantised length, tail byte (start 1, end 1, toggle 0, transfer ID) in the last byte,
+// and in two of the spare bytes a frame CRC of ours (kVehicleStateFdCrcFirstByte):
 //   bytes  0..6   sample_time_us, uint56 little-endian (the sender's clock; the plant's
 //                 simulated time)
 //   bytes  7..18  position_m[3]        float32 little-endian each
