@@ -76,6 +76,20 @@ target_link_options(emulated_helix_flight PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
 # metrics (test infrastructure) do not either.
 fc_forbid_heap(emulated_helix_flight)
 
+# The estimator, both loops and the CAN work on the frames of a host-recorded estimator-fed
+# flight (estimator_replay_record.cpp); no plant in the image (docs/target.md).
+add_executable(emulated_estimator_replay
+  emulated_estimator_replay.cpp
+  instruction_counter.cpp
+  semihosting.cpp
+  $<TARGET_OBJECTS:hal_stm32f405_startup>)
+target_include_directories(emulated_estimator_replay PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(emulated_estimator_replay PRIVATE fc_core fc_protocol fc_warnings)
+target_compile_options(emulated_estimator_replay PRIVATE -fstack-usage -fcallgraph-info=su)
+target_link_options(emulated_estimator_replay PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
+  -Wl,-Map=$<TARGET_FILE:emulated_estimator_replay>.map -specs=nosys.specs)
+fc_forbid_heap(emulated_estimator_replay)
+
 # Must fail to link (see heap_canary.cpp); excluded from `all`.
 add_executable(heap_canary EXCLUDE_FROM_ALL heap_canary.cpp $<TARGET_OBJECTS:hal_stm32f405_startup>)
 target_include_directories(heap_canary PRIVATE ${PROJECT_SOURCE_DIR})
