@@ -25,6 +25,11 @@ TRAJECTORY_MATCH_M = 1e-3
 FIXED_SPEED_GOAL_RATIO = 1.0 / 3.0
 WINDOW_ERROR_LIMIT_M = 0.01
 CPU_HZ = 168e6
+# Issue 8: estimator + both loops + the CAN work per worst 1 ms: 10 % of 1 ms at 168 MHz.
+ESTIMATOR_TICK_INSN_LIMIT = 16800
+# The M4F's estimate against the host's, same float inputs: rounding only (~100 float ULPs
+# of a 1 m / 1 rad quantity), far below any physical error of the estimator.
+ESTIMATE_MATCH = 1e-5
 TICK_PERIOD_S = 1e-3
 # Cycles per instruction assumed for the Cortex-M4 at 168 MHz running from flash with the
 # ART accelerator (prefetch + instruction cache, 5 wait states): the core itself retires
@@ -272,6 +277,103 @@ def fixed_point_section(d, fixed_elf, softfloat_elf):
     return section, checks
 
 
+def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
+    """out/target/report.json's estimator section and its checks (issue 8): the replay image
+    emulated_estimator_replay on a host-recorded estimator-fed flight (docs/target.md)."""
+    parts, fields = {}, {}
+    for line in open(f"{d}/estimator.log", encoding="ascii", errors="replace"):
+        p = line.split()
+        if len(p) >= 4 and p[0] == "est_insn":
+            parts[p[1]] = {"insn_max": int(p[2]), "at_tick": int(p[3])}
+        elif p and p[0] in ("est_ticks", "est_filter", "est_command", "est_command_rms_diff_rad_s", "est_estimate"):
+            if p[0] == "est_command_rms_diff_rad_s":
+                fields["command_rms_diff_rad_s"] = f64(p[1])
+                fields[p[2]] = None if p[3] == "none" else int(p[3])
+                continue
+            for i in range(len(p) % 2, len(p) - 1, 2):  # "est_ticks N k v" or "est_x k v k v"
+                key, value = p[i], p[i + 1]
+                fields[key] = f64(value) if key.startswith("max_") and "diff" in key else int(value)
+        elif len(p) == 2 and p[0] in ("stack_high_water_bytes", "done"):
+            fields[p[0]] = int(p[1])
+    record = open(f"{d}/estimator_record.log", encoding="ascii").read().split()
+    host_window_m = [float(x) for x in record[record.index("max_abs_err_window_m") + 1:][:3]] if "max_abs_err_window_m" in record else None
+    nm = subprocess.run(["arm-none-eabi-nm", "-S", "-C", elf], check=True, capture_output=True, text=True).stdout
+    estimator_flash = receiver_flash = estimator_ram = receiver_ram = 0
+    for line in nm.splitlines():
+        m = re.match(r"^[0-9a-f]+ ([0-9a-f]+) (\w) (.*)$", line)
+        if not m:
+            continue
+        size, kind, name = int(m.group(1), 16), m.group(2), m.group(3)
+        if kind in "tTwW":
+            if "InertialNavigationFilter<float>" in name:
+                estimator_flash += size
+            elif "RawImu" in name or "MocapPose" in name:
+                receiver_flash += size
+        if kind in "bBdD":
+            if name.endswith("g_filter"):
+                estimator_ram += size
+            elif name.endswith(("g_imu_rx", "g_pose_rx")):
+                receiver_ram += size
+    stack_parts = json.load(open(f"{d}/stack_estimator_parts.json"))["roots"]
+    stack_image = json.load(open(f"{d}/stack_estimator.json"))["total_with_nesting_bytes"]
+    def root_bytes(prefix):
+        return next((v["bytes"] for k, v in stack_parts.items() if k.startswith(prefix)), None)
+    update_stack = root_bytes("_ZN2fc24InertialNavigationFilterIfE6update")
+    sz = section_sizes(elf)
+    total = parts.get("total", {}).get("insn_max")
+    added_flash, added_ram = estimator_flash + receiver_flash, estimator_ram + receiver_ram
+    section = {
+        "image": "emulated_estimator_replay (cortex-m4f, -mfpu=fpv4-sp-d16 -mfloat-abi=hard), qemu-system-arm -M netduinoplus2 -icount shift=0",
+        "input": "CAN frames (RawIMU every tick, MocapPose at 100 Hz, 5 ms latency) and rotor commands of a host float flight on the estimate (estimator_replay_record)",
+        "configuration": "FlightControllerConfig<float>::flight(), ppc-ndic-hdo, feasible envelope",
+        "ticks": fields.get("est_ticks"), "pose_latency_ticks": fields.get("pose_latency_ticks"),
+        "insn_per_part": parts, "worst_1ms_insn": total, "budget_insn": ESTIMATOR_TICK_INSN_LIMIT,
+        "cpu_pct_at_168mhz": None if total is None else 100.0 * total / (CPU_HZ * TICK_PERIOD_S),
+        "filter_counters": {k: fields.get(k) for k in ("fixes_used", "position_gated", "attitude_gated", "imu_rejected")},
+        "host_flight_max_abs_err_window_m": host_window_m,
+        "command_vs_host": {"max_abs_diff_rad_s": fields.get("max_abs_diff_rad_s"), "at_tick": fields.get("at_tick"),
+                            "rms_diff_rad_s": fields.get("command_rms_diff_rad_s"),
+                            "bit_exact_ticks": fields.get("exact_ticks"),
+                            "first_tick_over_0p1_rad_s": fields.get("first_tick_over_0p1_rad_s")},
+        "estimate_vs_host": {"max_position_diff_m": fields.get("max_position_diff_m"),
+                             "max_euler_diff_rad": fields.get("max_euler_diff_rad"),
+                             "nan_mismatches": fields.get("nan_mismatches")},
+        "estimator_code_flash_bytes": estimator_flash, "sensor_receivers_code_flash_bytes": receiver_flash,
+        "estimator_static_ram_bytes": estimator_ram, "sensor_receivers_static_ram_bytes": receiver_ram,
+        "flight_image_plus_estimator_flash_bytes": flight_flash + added_flash,
+        "flight_image_plus_estimator_ram_static_bytes": flight_ram + added_ram,
+        "image_sizes": {"flash_bytes": sum(sz.get(x, 0) for x in FLASH_SECTIONS),
+                        "ram_static_bytes": sum(sz.get(x, 0) for x in RAM_SECTIONS)},
+        "stack_static_bytes_per_entry": {k: v["bytes"] for k, v in stack_parts.items()},
+        "stack_image_static_bytes": stack_image, "stack_image_high_water_bytes": fields.get("stack_high_water_bytes"),
+        "flight_stack_worst_plus_estimator_update_bytes": None if update_stack is None else flight_stack_worst + update_stack,
+    }
+    hw = fields.get("stack_high_water_bytes")
+    checks = [
+        (f"estimator: the replay ran {fields.get('est_ticks')} ticks, commands finite, estimates NaN exactly where the host's are",
+         fields.get("done") == 1 and fields.get("est_ticks") == 30000 and fields.get("finite") == 1),
+        ("estimator: the recorded host flight on the estimate, every axis < 0.01 m in 18-22 s (" +
+         (", ".join(f"{1e3 * e:.2f}" for e in host_window_m) if host_window_m else "absent") + " mm)",
+         host_window_m is not None and all(e < WINDOW_ERROR_LIMIT_M for e in host_window_m)),
+        (f"estimator + both loops + CAN work, worst 1 ms: {total} instructions <= {ESTIMATOR_TICK_INSN_LIMIT} "
+         f"(" + ", ".join(f"{k} {v['insn_max']}" for k, v in parts.items() if k != "total") + ")",
+         total is not None and 0 < total <= ESTIMATOR_TICK_INSN_LIMIT),
+        (f"estimator: M4F estimate vs host {fields.get('max_position_diff_m')} m, {fields.get('max_euler_diff_rad')} rad "
+         f"< {ESTIMATE_MATCH:g}", fields.get("max_position_diff_m") is not None
+         and fields["max_position_diff_m"] < ESTIMATE_MATCH and fields["max_euler_diff_rad"] < ESTIMATE_MATCH),
+        (f"estimator: flight image + estimator and sensor receivers: flash {flight_flash + added_flash} B <= "
+         f"{FLASH_LIMIT_BYTES}, static RAM {flight_ram + added_ram} B <= {RAM_LIMIT_BYTES}",
+         estimator_flash > 0 and estimator_ram > 0 and flight_flash + added_flash <= FLASH_LIMIT_BYTES
+         and flight_ram + added_ram <= RAM_LIMIT_BYTES),
+        (f"estimator: flight image's worst stack + the estimator update's {update_stack} B = "
+         f"{section['flight_stack_worst_plus_estimator_update_bytes']} B <= {STACK_LIMIT_BYTES}",
+         update_stack is not None and flight_stack_worst + update_stack <= STACK_LIMIT_BYTES),
+        (f"estimator image: static stack bound {stack_image} B >= measured high-water {hw} B",
+         hw is not None and stack_image >= hw),
+    ]
+    return section, checks
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--log", required=True)
@@ -283,6 +385,8 @@ def main():
     ap.add_argument("--m3-dir", help="the FPU-less Cortex-M3 outputs of tools/target (fixed_point section)")
     ap.add_argument("--m3-fixed-elf")
     ap.add_argument("--m3-softfloat-elf")
+    ap.add_argument("--estimator-dir", help="the estimator replay's outputs of tools/target (estimator section)")
+    ap.add_argument("--estimator-elf")
     ap.add_argument("--out", default="out/target/report.json")
     args = ap.parse_args()
 
@@ -341,6 +445,10 @@ def main():
     fixed_checks = []
     if args.m3_dir:
         report["fixed_point"], fixed_checks = fixed_point_section(args.m3_dir, args.m3_fixed_elf, args.m3_softfloat_elf)
+    estimator_checks = []
+    if args.estimator_dir:
+        report["estimator"], estimator_checks = estimator_section(args.estimator_dir, args.estimator_elf, flash, ram,
+                                                                  stack_worst)
     with open(args.out, "w") as f:
         json.dump(report, f, indent=1)
 
@@ -362,7 +470,7 @@ def main():
         (f"static stack bound {emulated_static} B >= measured high-water {log['stack_high_water_bytes']} B "
          "(emulated image)", emulated_static >= log["stack_high_water_bytes"]),
         ("no double-precision call from the float core (whole flight image; float instantiations of the emulated image)" + (f": {helpers}" if helpers else ""), not helpers),
-    ] + fixed_checks
+    ] + fixed_checks + estimator_checks
     failed = 0
     for name, ok in checks:
         print(("PASS " if ok else "FAIL ") + name)
@@ -375,6 +483,10 @@ def main():
         print(f"fixed point on the FPU-less M3: worst tick {fp['worst_tick_insn_fixed']} instructions, soft float "
               f"{fp['worst_tick_insn_float_soft']} (ratio {fp['fixed_over_float_soft']:.2f}; goal <= "
               f"{FIXED_SPEED_GOAL_RATIO:.2f}: {'met' if fp['speed_goal_met'] else 'NOT MET'})")
+    if "estimator" in report:
+        e = report["estimator"]
+        print(f"estimator on the M4F: worst 1 ms {e['worst_1ms_insn']} instructions with both loops and the CAN work "
+              f"({e['cpu_pct_at_168mhz']:.2f} % of 1 ms at 168 MHz, 1 CPI); budget {e['budget_insn']}")
     print(f"{len(checks) - failed} passed, {failed} failed")
     return 0 if failed == 0 else 1
 

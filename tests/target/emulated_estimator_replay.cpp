@@ -84,6 +84,12 @@ bool replay(std::uint32_t overhead) {
   float max_command_diff = 0.0f;
   std::uint64_t max_diff_tick = 0;
   std::uint64_t exact_ticks = 0;
+  std::uint64_t first_over_0p1_tick = 0;
+  bool over_0p1 = false;
+  float max_position_diff = 0.0f;
+  float max_euler_diff = 0.0f;
+  std::uint64_t estimate_nan_mismatches = 0;
+  double sum_sq_diff = 0.0;  // accumulated in double: a statistic of the harness, not the product
   bool finite = true;
   bool read_ok = true;
   for (std::uint32_t k0 = 0; k0 < header.ticks && read_ok; k0 += kChunkRecords) {
@@ -123,12 +129,27 @@ bool replay(std::uint32_t overhead) {
         finite = finite && c - c == 0.0f;
         const float d = absolute(c - r.host_command_rad_s[m]);
         exact = exact && c == r.host_command_rad_s[m];
+        sum_sq_diff += static_cast<double>(d) * static_cast<double>(d);
+        if (!over_0p1 && d > 0.1f) {
+          over_0p1 = true;
+          first_over_0p1_tick = k;
+        }
         if (d > max_command_diff) {
           max_command_diff = d;
           max_diff_tick = k;
         }
       }
       exact_ticks += exact ? 1U : 0U;
+      // The estimate against the host's: both NaN before the first fix, or both finite.
+      for (std::size_t m = 0; m < 3; ++m) {
+        const float hp = r.host_estimate_position_m[m], he = r.host_estimate_euler_rad[m];
+        const bool host_nan = hp != hp, here_nan = estimate.position_m[m] != estimate.position_m[m];
+        if (host_nan != here_nan) ++estimate_nan_mismatches;
+        if (host_nan || here_nan) continue;
+        const float dp = absolute(estimate.position_m[m] - hp), de = absolute(estimate.euler_rad[m] - he);
+        max_position_diff = dp > max_position_diff ? dp : max_position_diff;
+        max_euler_diff = de > max_euler_diff ? de : max_euler_diff;
+      }
     }
   }
   fc::target::semihosting_close(handle);
@@ -147,9 +168,21 @@ bool replay(std::uint32_t overhead) {
   const auto& c = g_filter.counters();
   Line().text("est_filter fixes_used ").u64(c.fixes_used).text(" position_gated ").u64(c.position_gated)
       .text(" attitude_gated ").u64(c.attitude_gated).text(" imu_rejected ").u64(c.imu_invalid + c.imu_saturated).emit();
-  Line().text("est_command max_abs_diff_rad_s ").f64_bits(max_command_diff).text(" at_tick ").u64(max_diff_tick)
+  Line().text("est_command max_abs_diff_rad_s ").f64_bits(static_cast<double>(max_command_diff)).text(" at_tick ").u64(max_diff_tick)
       .text(" exact_ticks ").u64(exact_ticks).text(" finite ").u64(finite ? 1U : 0U).emit();
-  return finite;
+  Line line;
+  line.text("est_command_rms_diff_rad_s ").f64_bits(__builtin_sqrt(sum_sq_diff / (4.0 * header.ticks)))
+      .text(" first_tick_over_0p1_rad_s ");
+  if (over_0p1) {
+    line.u64(first_over_0p1_tick);
+  } else {
+    line.text("none");
+  }
+  line.emit();
+  Line().text("est_estimate max_position_diff_m ").f64_bits(static_cast<double>(max_position_diff))
+      .text(" max_euler_diff_rad ").f64_bits(static_cast<double>(max_euler_diff))
+      .text(" nan_mismatches ").u64(estimate_nan_mismatches).emit();
+  return finite && estimate_nan_mismatches == 0;
 }
 
 }  // namespace

@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
     const fc::VehicleState<float> estimate = filter->update(imu_f, fix_f);
     const double t_s = static_cast<double>(k) * kTick_s;
     const fc::RotorCommand<float> cmd = controller->tick(estimate, helix.sample(static_cast<float>(t_s)));
+    for (std::size_t i = 0; i < 3; ++i) {
+      r.host_estimate_position_m[i] = estimate.position_m[i];
+      r.host_estimate_euler_rad[i] = estimate.euler_rad[i];
+    }
     fc::RotorCommand<double> applied;
     for (std::size_t i = 0; i < 4; ++i) {
       r.host_command_rad_s[i] = cmd.rotor_speed_rad_s[i];

@@ -18,7 +18,7 @@
 namespace fc::target {
 
 inline constexpr std::uint32_t kEstimatorReplayMagic = 0x45535452U;  // "ESTR"
-inline constexpr std::uint32_t kEstimatorReplayVersion = 1;
+inline constexpr std::uint32_t kEstimatorReplayVersion = 2;
 inline constexpr std::uint32_t kEstimatorReplayTicks = 30000;  // 30 s at 1 kHz
 inline constexpr std::uint32_t kPositionDivider = 5;
 
@@ -36,9 +36,12 @@ struct EstimatorReplayRecord {
   protocol::CanAnyFrame pose_frame{};  ///< MocapPose, on frame ticks only (pose_present)
   std::uint32_t pose_present = 0;
   float host_command_rad_s[4] = {};    ///< the host build's rotor command this tick
+  /// The host estimator's output this tick (NaN before its first fix).
+  float host_estimate_position_m[3] = {};
+  float host_estimate_euler_rad[3] = {};
 };
 static_assert(sizeof(protocol::CanAnyFrame) == 76, "record layout must match between host and target");
-static_assert(sizeof(EstimatorReplayRecord) == 76 * 2 + 4 + 16, "record layout must match between host and target");
+static_assert(sizeof(EstimatorReplayRecord) == 76 * 2 + 4 + 16 + 24, "record layout must match between host and target");
 
 /// The flight configuration of ppc-ndic-hdo on the feasible envelope, as helix_experiment
 /// --config flight --controllers ppc-ndic-hdo --envelopes feasible builds it.
