@@ -319,6 +319,12 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
     def root_bytes(prefix):
         return next((v["bytes"] for k, v in stack_parts.items() if k.startswith(prefix)), None)
     update_stack = root_bytes("_ZN2fc24InertialNavigationFilterIfE6update")
+    attitude_stack = root_bytes("_ZN2fc16FlightControllerIfE13attitude_tick")
+    # The flight image does not run the estimator yet. Called from the 1 kHz interrupt beside
+    # attitude_tick (a sibling call, not nested in it), it deepens that level only by what
+    # its own bound exceeds attitude_tick's; the sum is the bound if it were nested.
+    projected_stack = None if None in (update_stack, attitude_stack) else \
+        flight_stack_worst + max(0, update_stack - attitude_stack)
     sz = section_sizes(elf)
     total = parts.get("total", {}).get("insn_max")
     added_flash, added_ram = estimator_flash + receiver_flash, estimator_ram + receiver_ram
@@ -346,7 +352,8 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
                         "ram_static_bytes": sum(sz.get(x, 0) for x in RAM_SECTIONS)},
         "stack_static_bytes_per_entry": {k: v["bytes"] for k, v in stack_parts.items()},
         "stack_image_static_bytes": stack_image, "stack_image_high_water_bytes": fields.get("stack_high_water_bytes"),
-        "flight_stack_worst_plus_estimator_update_bytes": None if update_stack is None else flight_stack_worst + update_stack,
+        "flight_stack_worst_with_estimator_beside_attitude_tick_bytes": projected_stack,
+        "flight_stack_worst_plus_estimator_update_nested_bytes": None if update_stack is None else flight_stack_worst + update_stack,
     }
     hw = fields.get("stack_high_water_bytes")
     checks = [
@@ -365,9 +372,9 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
          f"{FLASH_LIMIT_BYTES}, static RAM {flight_ram + added_ram} B <= {RAM_LIMIT_BYTES}",
          estimator_flash > 0 and estimator_ram > 0 and flight_flash + added_flash <= FLASH_LIMIT_BYTES
          and flight_ram + added_ram <= RAM_LIMIT_BYTES),
-        (f"estimator: flight image's worst stack + the estimator update's {update_stack} B = "
-         f"{section['flight_stack_worst_plus_estimator_update_bytes']} B <= {STACK_LIMIT_BYTES}",
-         update_stack is not None and flight_stack_worst + update_stack <= STACK_LIMIT_BYTES),
+        (f"estimator: flight image's worst stack {flight_stack_worst} B with the estimator update ({update_stack} B) "
+         f"called beside attitude_tick ({attitude_stack} B) in the 1 kHz interrupt: {projected_stack} B <= "
+         f"{STACK_LIMIT_BYTES}", projected_stack is not None and projected_stack <= STACK_LIMIT_BYTES),
         (f"estimator image: static stack bound {stack_image} B >= measured high-water {hw} B",
          hw is not None and stack_image >= hw),
     ]
