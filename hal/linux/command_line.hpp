@@ -119,15 +119,22 @@ class CommandLine {
 
 /// A SIL node's command line: -h/--help (prints `usage`, exits 0), the SilNodeOptions,
 /// then on_option(name, value) for the node's own options. False as CommandLine::parse.
+/// `flags`: the node's options that take no value (on_option gets an empty value).
 template <typename OnOption>
-bool parse_sil_node_command_line(int argc, char** argv, void (*usage)(), SilNodeOptions& common, OnOption&& on_option) {
+bool parse_sil_node_command_line(int argc, char** argv, void (*usage)(), SilNodeOptions& common,
+                                 std::initializer_list<std::string_view> flags, OnOption&& on_option) {
   const CommandLine command_line(argc, argv);
   command_line.exit_on_help(usage);
-  return command_line.parse({}, [&](std::string_view name, std::string_view value) {
+  return command_line.parse(flags, [&](std::string_view name, std::string_view value) {
     const OptionUse use = take_sil_node_option(name, value, common);
     if (use != OptionUse::kNotMine) return use == OptionUse::kTaken;
     return on_option(name, value);
   });
+}
+
+template <typename OnOption>
+bool parse_sil_node_command_line(int argc, char** argv, void (*usage)(), SilNodeOptions& common, OnOption&& on_option) {
+  return parse_sil_node_command_line(argc, argv, usage, common, {}, on_option);
 }
 
 }  // namespace fc::hal::linux_host

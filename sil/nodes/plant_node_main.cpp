@@ -4,6 +4,7 @@
 //   plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]
 //              [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]
 //              [--invalid-state-after-s S]   (sensor fault: NaN position from flight time S on)
+//              [--start-on-ground] [--sensor-fault-on-signal]
 //
 // Every tick: publish the TRUE state (fd: one CAN FD frame of float32 values stamped with
 // the plant's clock, ticks x 1 ms, hold ticks included; classic: the three-frame
@@ -20,6 +21,15 @@
 // stopped, until the first command with a rotor above 0 (the controller arms after 0.5 s of
 // valid state and sends 0 rad/s until then). That command is the command of flight tick 0,
 // so the flight matches the in-process one tick for tick.
+//
+// --start-on-ground (for the commanded flights of fc_node --flight commanded): no launch
+// stand; the vehicle stands at rest, level, on a ground plane at z = 0 directly below the
+// paper's initial point (x = -3, y = -1), and the clock runs from the first tick, so arming
+// and takeoff are real (QuadrotorPlant::rest_on_ground). The plant does not know the
+// commanded reference, so it writes no plant_summary.json (its metrics are against the
+// paper's helix) and its CSV's reference columns are NaN.
+// --sensor-fault-on-signal: each SIGUSR1 toggles a sensor fault (every state sent with a NaN
+// position, as --invalid-state-after-s), so a script cuts the state at a moment it chooses.
 //
 // Metrics (sil::RunMetrics) come from the TRUE state; the CSV has sil::FlightLog's truth
 // columns only: the plant does not know the controller's attitude command or disturbance
@@ -38,6 +48,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <csignal>
 #include <sched.h>
 #include <sys/stat.h>
 #include <vector>
@@ -69,6 +80,11 @@ using fc::protocol::CanFrame;
 using fc::protocol::RawCommandDecodeStatus;
 
 constexpr double kDt_s = 0.001;
+constexpr double kGroundZ_m = 0.0;  // --start-on-ground: the ground plane (z down)
+
+// --sensor-fault-on-signal: SIGUSR1 toggles the fault (read once per tick).
+volatile std::sig_atomic_t g_sensor_fault_toggles = 0;
+extern "C" void on_sensor_fault_signal(int) { g_sensor_fault_toggles = g_sensor_fault_toggles + 1; }
 
 // Lockstep: the plant waits (wall time) for the command answering this tick's state. If it
 // does not come within kCommandWaitUs, the sample may have been lost (a flood) or the
@@ -95,6 +111,8 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
   /// Sensor fault injection: from this flight time on, every state is sent with a NaN
   /// position (the encoder marks it invalid; the receiver must drop it). < 0: never.
   double invalid_state_after_s = -1.0;
+  bool start_on_ground = false;
+  bool sensor_fault_on_signal = false;
   /// The scenario options of helix_experiment (sensing, rotor lag, mismatch, wind, faults,
   /// seed): the plant process applies them, so the SIL flies what the in-process run flies.
   sil::FlightSpec scenario{};
@@ -103,7 +121,8 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
 void usage() {
   std::puts("usage: plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]\n"
             "                  [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]\n"
-            "                  [--invalid-state-after-s S] [scenario options]");
+            "                  [--invalid-state-after-s S] [--start-on-ground] [--sensor-fault-on-signal]\n"
+            "                  [scenario options]");
   std::fputs(sil::scenario_option_usage(), stdout);
 }
 
@@ -111,8 +130,8 @@ bool parse(int argc, char** argv, Options& o) {
   using fc::hal::linux_host::to_double;
   using fc::hal::linux_host::to_long;
   long n = 0;
-  const bool ok = fc::hal::linux_host::parse_sil_node_command_line(argc, argv, usage, o, [&](std::string_view name,
-                                                                                              std::string_view v) {
+  const bool ok = fc::hal::linux_host::parse_sil_node_command_line(
+      argc, argv, usage, o, {"--start-on-ground", "--sensor-fault-on-signal"}, [&](std::string_view name, std::string_view v) {
     const sil::OptionResult scenario_option = sil::apply_scenario_option(name, v, o.scenario);
     if (scenario_option != sil::OptionResult::kNotMine) return scenario_option == sil::OptionResult::kTaken;
     if (name == "--log-every") {
@@ -123,6 +142,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.fd_state = v == "fd";
     } else if (name == "--invalid-state-after-s") {
       return to_double(v, o.invalid_state_after_s);
+    } else if (name == "--start-on-ground") {
+      o.start_on_ground = true;
+    } else if (name == "--sensor-fault-on-signal") {
+      o.sensor_fault_on_signal = true;
     } else if (name == "--command-timeout-ms") {
       if (!to_long(v, 1, 60'000, n)) return false;
       o.command_timeout_ms = static_cast<std::uint32_t>(n);
@@ -146,9 +169,16 @@ class PlantNode {
  public:
   explicit PlantNode(const Options& o)
       : options_(o),
-        vehicle_(o.scenario.scenario, sil::QuadrotorPlant::paper_initial_state(), kDt_s, 0.25e-3),
+        vehicle_(o.scenario.scenario, start_state(o), kDt_s, 0.25e-3),
         envelope_(sil::envelope_of(spec())),
         metrics_(envelope_, sil::kWindowStart_s, sil::kWindowEnd_s) {}
+
+  /// The paper's initial state, or (--start-on-ground) at rest on the ground below it.
+  static fc::VehicleState<double> start_state(const Options& o) {
+    fc::VehicleState<double> s = sil::QuadrotorPlant::paper_initial_state();
+    if (o.start_on_ground) s.position_m[2] = kGroundZ_m;
+    return s;
+  }
 
   sil::FlightSpec spec() const {
     sil::FlightSpec s;
@@ -189,6 +219,11 @@ class PlantNode {
       std::fprintf(stderr, "plant_node: timerfd failed\n");
       return 1;
     }
+    if (options_.start_on_ground) {
+      vehicle_.set_ground(kGroundZ_m);
+      held_ = false;  // no launch stand: the vehicle stands on the ground, the clock runs
+    }
+    if (options_.sensor_fault_on_signal) std::signal(SIGUSR1, on_sensor_fault_signal);
     start_us_ = clock_.now_us();
     const fc::FlightControllerStatus<float> no_status{};  // not written (Columns::kTruthOnly)
     int rc = 0;
@@ -257,7 +292,8 @@ class PlantNode {
 
       // 4. Metrics and log of flight tick k (true state, the command applied from now).
       const double t_s = static_cast<double>(flight_tick_) * kDt_s;
-      const fc::PositionReference<double> ref = helix_.sample(t_s);
+      fc::PositionReference<double> ref = helix_.sample(t_s);
+      if (options_.start_on_ground) ref.position_m.setConstant(std::numeric_limits<double>::quiet_NaN());
       std::array<double, 3> error{};
       for (std::size_t i = 0; i < 3; ++i) error[i] = truth.position_m[i] - ref.position_m[static_cast<int>(i)];
       const std::array<double, 4> speeds = esc_command_.rotor_speed_rad_s;
@@ -287,10 +323,14 @@ class PlantNode {
   // What the sensors report: the scenario's measurement, or (fault injection) a sample with
   // a NaN position.
   fc::VehicleState<double> sensed(const fc::VehicleState<double>& truth) {
-    if (options_.invalid_state_after_s < 0.0 || held_ ||
-        static_cast<double>(flight_tick_) * kDt_s < options_.invalid_state_after_s) {
-      return truth;
+    const bool signalled_fault = (g_sensor_fault_toggles % 2) == 1;
+    if (signalled_fault != sensor_fault_on_) {
+      sensor_fault_on_ = signalled_fault;
+      if (fault_toggle_count_ < fault_toggle_ticks_.size()) fault_toggle_ticks_[fault_toggle_count_++] = ticks_;
     }
+    const bool scheduled_fault = options_.invalid_state_after_s >= 0.0 && !held_ &&
+                                 static_cast<double>(flight_tick_) * kDt_s >= options_.invalid_state_after_s;
+    if (!scheduled_fault && !sensor_fault_on_) return truth;
     fc::VehicleState<double> s = truth;
     s.position_m[0] = std::numeric_limits<double>::quiet_NaN();
     ++invalid_states_injected_;
@@ -371,7 +411,8 @@ class PlantNode {
     record.spec = spec();
     record.csv_name = options_.log_every > 0 ? csv_name() : "";
     record.summary = summary;
-    if (!sil::write_summary_json(options_.out_dir + "/plant_summary.json", options_.duration_s, {record})) {
+    if (!options_.start_on_ground &&
+        !sil::write_summary_json(options_.out_dir + "/plant_summary.json", options_.duration_s, {record})) {
       std::fprintf(stderr, "plant_node: cannot write plant_summary.json\n");
     }
     const std::string path = options_.out_dir + "/plant_node.json";
@@ -421,6 +462,20 @@ class PlantNode {
     std::fprintf(f, " \"plant\": {\"rejected_commands\": %zu, \"clamped_commands\": %zu, \"final_z_m\": %.4f},\n",
                  vehicle_.plant().rejected_command_count(), vehicle_.plant().clamped_command_count(),
                  vehicle_.truth().position_m[2]);
+    if (options_.start_on_ground) {
+      std::fprintf(f, " \"ground\": {\"z_m\": %.3f, \"ticks_on_ground\": %llu, \"arrivals\": %llu,"
+                   " \"max_impact_speed_m_s\": %.4f, \"on_ground_at_end\": %s},\n",
+                   kGroundZ_m, static_cast<unsigned long long>(vehicle_.ground_ticks()),
+                   static_cast<unsigned long long>(vehicle_.ground_arrivals()), vehicle_.max_impact_speed_m_s(),
+                   vehicle_.on_ground() ? "true" : "false");
+    }
+    if (options_.sensor_fault_on_signal) {
+      std::fprintf(f, " \"sensor_fault_toggles_at_tick\": [");
+      for (std::size_t i = 0; i < fault_toggle_count_; ++i) {
+        std::fprintf(f, "%s%llu", i ? ", " : "", static_cast<unsigned long long>(fault_toggle_ticks_[i]));
+      }
+      std::fprintf(f, "],\n");
+    }
     std::fprintf(f, " \"bus\": {\"syscalls\": %llu, \"error_frames\": %llu, \"tx_would_block\": %llu, \"rx_kernel_drops\": %llu,"
                  " \"rx_fd_dropped\": %llu, \"wait_timeouts\": %llu},\n",
                  static_cast<unsigned long long>(b.syscalls), static_cast<unsigned long long>(b.error_frames),
@@ -453,6 +508,9 @@ class PlantNode {
   std::uint8_t tick_first_tid_ = 0;
   std::uint64_t state_retransmissions_ = 0;
   bool held_ = true, ever_commanded_ = false, esc_stopped_ = false;
+  bool sensor_fault_on_ = false;
+  std::array<std::uint64_t, 16> fault_toggle_ticks_{};  ///< plant ticks at which the signalled fault toggled
+  std::size_t fault_toggle_count_ = 0;
   std::uint64_t ticks_ = 0, flight_tick_ = 0, flight_ticks_ = 0, release_tick_ = 0, last_command_tick_ = 0;
   std::uint64_t command_timeout_ticks_ = 50;
   std::uint64_t consecutive_misses_ = 0;

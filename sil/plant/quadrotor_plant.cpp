@@ -214,6 +214,16 @@ void QuadrotorPlant::apply_velocity_change(const std::array<double, 3>& delta_v_
   }
 }
 
+bool QuadrotorPlant::rest_on_ground(double ground_z_m) {
+  // Packed state: position 0..2, velocity 3..5, Euler angles 6..8, body rates 9..11.
+  if (!(x_[2] >= ground_z_m) || x_[5] < 0.0) return false;  // above it, or climbing off it
+  x_[2] = ground_z_m;
+  x_[3] = x_[4] = x_[5] = 0.0;
+  x_[6] = x_[7] = 0.0;
+  x_[9] = x_[10] = x_[11] = 0.0;
+  return true;
+}
+
 bool QuadrotorPlant::has_rotor_dynamics() const {
   return params_.rotor_time_constant_s > 0.0 || params_.rotor_accel_limit_rad_s2 > 0.0;
 }

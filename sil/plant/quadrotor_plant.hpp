@@ -54,6 +54,14 @@ class QuadrotorPlant {
   /// "kick" fault of docs/plant-realism.md).
   void apply_velocity_change(const std::array<double, 3>& delta_v_m_s);
 
+  /// The ground: a level plane at z = ground_z_m (z down) the vehicle cannot pass, with an
+  /// inelastic, full-friction contact (a vehicle standing on its legs): when the vehicle is
+  /// at or below the plane and not rising, it is put on the plane at rest and level (roll,
+  /// pitch, velocity and body rates 0; x, y and yaw kept). Lift above the weight moves it up
+  /// off the plane on the next step. Returns true when the vehicle is on the ground.
+  /// Called once per tick by a runner that models the ground (the paper's plant has none).
+  bool rest_on_ground(double ground_z_m);
+
   /// Integrates over duration_s (>= 0) with classic RK4, in equal steps no larger than
   /// max_step_s. Throws std::invalid_argument for a negative or non-finite duration.
   void advance(double duration_s);

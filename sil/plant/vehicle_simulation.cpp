@@ -88,6 +88,18 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
   }
   plant_.set_rotor_speeds(command);
   plant_.advance(tick_s_);
+  if (has_ground_) {
+    const double vz_m_s = plant_.state().velocity_m_s[2];
+    const bool was_on_ground = on_ground_;
+    on_ground_ = plant_.rest_on_ground(ground_z_m_);
+    if (on_ground_) {
+      ++ground_ticks_;
+      if (!was_on_ground) {
+        ++ground_arrivals_;
+        if (vz_m_s > max_impact_speed_m_s_) max_impact_speed_m_s_ = vz_m_s;
+      }
+    }
+  }
   ++tick_;
   measured_this_tick_ = false;
   imu_this_tick_ = false;

@@ -39,6 +39,19 @@ class VehicleSimulation {
   const ImuModel& imu_model() const { return imu_; }
   const PoseFixModel& pose_model() const { return pose_; }
 
+  /// From now on the vehicle flies over a ground plane at z = ground_z_m
+  /// (QuadrotorPlant::rest_on_ground after every step). Off by default: the paper has no ground.
+  void set_ground(double ground_z_m) {
+    has_ground_ = true;
+    ground_z_m_ = ground_z_m;
+    on_ground_ = plant_.state().position_m[2] >= ground_z_m;
+  }
+  bool on_ground() const { return on_ground_; }
+  /// Ticks that ended on the ground, and landings (air -> ground) with the fastest impact.
+  std::uint64_t ground_ticks() const { return ground_ticks_; }
+  std::uint64_t ground_arrivals() const { return ground_arrivals_; }
+  double max_impact_speed_m_s() const { return max_impact_speed_m_s_; }
+
   fc::VehicleState<double> truth() const { return plant_.state(); }
   double time_s() const { return plant_.time_s(); }
   const QuadrotorPlant& plant() const { return plant_; }
@@ -65,6 +78,11 @@ class VehicleSimulation {
   fc::PoseFix<double> pose_fix_{};
   bool pose_this_tick_ = false;
   bool glitch_pending_ = true;
+  bool has_ground_ = false;
+  double ground_z_m_ = 0.0;
+  bool on_ground_ = false;
+  std::uint64_t ground_ticks_ = 0, ground_arrivals_ = 0;
+  double max_impact_speed_m_s_ = 0.0;
 };
 
 }  // namespace sil

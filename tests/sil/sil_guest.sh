@@ -4,7 +4,8 @@
 set -u
 out=$1 build=$2
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-fc=$build/firmware/app/linux/fc_node
+# fc_node flies the paper's experiment in every flight here (it arms itself, as these cases expect).
+fc=("$build/firmware/app/linux/fc_node" --flight paper-experiment)
 plant=$build/sil/nodes/plant_node
 log() { printf 'sil_guest: %s\n' "$*" >&2; }
 
@@ -42,7 +43,7 @@ mkdir -p "$out/e"
 ( while :; do :; done ) & hog1=$!
 ( while :; do :; done ) & hog2=$!
 "$plant" --duration 10 --out "$out/e" --log-every 5 & p=$!
-"$fc" --duration 10 --out "$out/e" & f=$!
+"${fc[@]}" --duration 10 --out "$out/e" & f=$!
 # and three 60 ms stalls of the flight controller: the plant's 20 ms command wait expires
 sleep 1
 for _ in 1 2 3; do kill -STOP $f 2>/dev/null; sleep 0.06; kill -CONT $f 2>/dev/null; sleep 0.5; done
@@ -55,7 +56,7 @@ kill $hog1 $hog2; wait $hog1 $hog2 2>/dev/null
 log "flight b1: real time, plant paused"
 mkdir -p "$out/b1"
 "$plant" --mode realtime --duration 20 --out "$out/b1" --log-every 0 & p=$!
-"$fc" --mode realtime --duration 20 --out "$out/b1" & f=$!
+"${fc[@]}" --mode realtime --duration 20 --out "$out/b1" & f=$!
 sleep 2.5
 kill -STOP $p
 wait $f; echo "b1_fc $?" >>"$out/guest_status"
@@ -66,7 +67,7 @@ kill -KILL $p; wait $p 2>/dev/null
 log "flight b3: real time, invalid state from 2 s"
 mkdir -p "$out/b3"
 "$plant" --mode realtime --duration 6 --out "$out/b3" --log-every 0 --invalid-state-after-s 2 & p=$!
-"$fc" --mode realtime --duration 6 --out "$out/b3" & f=$!
+"${fc[@]}" --mode realtime --duration 6 --out "$out/b3" & f=$!
 wait $f; echo "b3_fc $?" >>"$out/guest_status"
 wait $p 2>/dev/null
 
@@ -75,7 +76,7 @@ wait $p 2>/dev/null
 log "flight b4: lockstep, invalid state from 2 s"
 mkdir -p "$out/b4"
 "$plant" --duration 4 --out "$out/b4" --log-every 0 --invalid-state-after-s 2 & p=$!
-"$fc" --duration 4 --out "$out/b4" & f=$!
+"${fc[@]}" --duration 4 --out "$out/b4" & f=$!
 wait $p; echo "b4_plant $?" >>"$out/guest_status"
 wait $f; echo "b4_fc $?" >>"$out/guest_status"
 
@@ -84,7 +85,7 @@ wait $f; echo "b4_fc $?" >>"$out/guest_status"
 log "flight b2: fc killed"
 mkdir -p "$out/b2"
 "$plant" --duration 20 --out "$out/b2" --log-every 0 & p=$!
-"$fc" --duration 20 --out "$out/b2" & f=$!
+"${fc[@]}" --duration 20 --out "$out/b2" & f=$!
 sleep 2.5
 kill -KILL $f; wait $f 2>/dev/null
 wait $p; echo "b2_plant $?" >>"$out/guest_status"
@@ -94,8 +95,8 @@ wait $p; echo "b2_plant $?" >>"$out/guest_status"
 # transfer-ID window longer than the run so that order is always judged.
 log "c1: bad-input accounting"
 mkdir -p "$out/c1/fd" "$out/c1/classic"
-"$fc" --state-format fd --transfer-id-timeout-ms 3600000 --out "$out/c1/fd" & f1=$!
-"$fc" --state-format classic --transfer-id-timeout-ms 3600000 --out "$out/c1/classic" & f2=$!
+"${fc[@]}" --state-format fd --transfer-id-timeout-ms 3600000 --out "$out/c1/fd" & f1=$!
+"${fc[@]}" --state-format classic --transfer-id-timeout-ms 3600000 --out "$out/c1/classic" & f2=$!
 bound=0
 for ((i = 0; i < 250; i++)); do  # both sockets bound (their filters listed), at most 5 s
     (($(grep -c "^ *vcan0 " /proc/net/can/rcvlist_fil 2>/dev/null) >= 2)) && { bound=1; break; }
@@ -111,7 +112,7 @@ wait $f1; wait $f2   # each exits 3 s after its last sample (no flight: status 1
 log "flight c2: bad input during a flight"
 mkdir -p "$out/c2"
 "$plant" --duration 30 --out "$out/c2" --log-every 0 & p=$!
-"$fc" --duration 30 --out "$out/c2" & f=$!
+"${fc[@]}" --duration 30 --out "$out/c2" & f=$!
 sleep 1.5
 ( cangen vcan0 -g 0 -n 20000 -p 10; echo "c2_cangen $?" >>"$out/guest_status" ) &
 flood=$!

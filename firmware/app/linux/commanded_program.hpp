@@ -1,0 +1,272 @@
+// fc_node --flight commanded (the default): the flight application (mode machine + flight
+// controller, firmware/app/flight_application.hpp) flies what the ground station commands
+// in ppcfc.FlightCommand frames; nothing arms or flies by itself.
+//
+// Per 1 kHz tick: at most one command from the queue is judged (heartbeats before it only
+// refresh the link); a kill clears the queue and goes first, so it is judged on the first
+// tick after its frame arrived. The link's time is the tick's clock when the message is
+// taken (lockstep: the plant's sample clock, like the state's). Every judged command and
+// every mode change is recorded (fc_node.json); the answer goes out at once in a NodeStatus
+// (flight_status_code.hpp) and the node repeats it at 1 Hz.
+//
+// Health inputs on Linux: no fault record, no crystal, no watchdog exist here, so those
+// checks pass by construction; ESCs: the SIL's plant sends no uavcan.equipment.esc.Status
+// yet, so "reporting" is assumed (stated in fc_node.json "health_assumed").
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+
+#include "firmware/app/controller_log_record.hpp"
+#include "firmware/app/flight_application.hpp"
+#include "firmware/app/flight_command_from_bus.hpp"
+#include "firmware/app/flight_status_code.hpp"
+#include "firmware/app/linux/mode_log_record.hpp"
+#include "firmware/app/linux/state_input.hpp"
+#include "firmware/app/spsc_ring.hpp"
+#include "firmware/protocol/flight_command.hpp"
+#include "firmware/protocol/node_status.hpp"
+
+namespace fc::app::linux_node {
+
+template <typename T, std::size_t LogCapacity, std::size_t ModeLogCapacity>
+class CommandedProgram {
+ public:
+  using LogRing = SpscRing<ControllerLogRecord<T>, LogCapacity>;
+  using ModeLogRing = SpscRing<ModeLogRecord, ModeLogCapacity>;
+
+  bool configure(const FlightControllerConfig<T>& config) {
+    position_divider_ = static_cast<std::uint64_t>(config.position_divider);
+    const bool ok = app_.configure(config, FlightModeConfig<T>{}, typename ReferenceTrajectory<T>::Params{}) ==
+                    FlightApplication<T>::ConfigureResult::kOk;
+    health_.fault_record_unread = false;
+    health_.crystal_running = true;
+    health_.watchdog_reset_unacknowledged = false;
+    health_.parameters_valid = ok;
+    health_.escs_reporting = true;
+    return ok;
+  }
+
+  /// A frame with the FlightCommand's data type: decoded (refusals counted per reason) and,
+  /// if accepted, queued. Returns false for a frame of another type (not ours to judge).
+  bool offer_frame(const protocol::CanFrame& frame, std::uint64_t receive_wall_us) {
+    if (!is_flight_command_frame(frame)) return false;
+    protocol::FlightCommandMessage m;
+    if (!receiver_.accept(frame, receive_wall_us, m)) return true;
+    Pending p;
+    p.command = to_flight_command<T>(m);
+    p.received_wall_us = receive_wall_us;
+    if (p.command.kind == CommandKind::kKill) {
+      queue_count_ = 0;  // nothing queued before a kill is still wanted
+      queue_head_ = 0;
+    }
+    if (queue_count_ == queue_.size()) {
+      ++queue_overflows_;  // the oldest stays: commands are judged in the order sent
+      return true;
+    }
+    queue_[(queue_head_ + queue_count_) % queue_.size()] = p;
+    ++queue_count_;
+    return true;
+  }
+
+  static bool is_flight_command_frame(const protocol::CanFrame& frame) {
+    const protocol::CanIdFields id = protocol::decode_can_id(frame.id);
+    return frame.extended && id.fits_29_bits && !id.service_not_message &&
+           id.data_type_id == protocol::kFlightCommandDataTypeId;
+  }
+  bool has_pending_command() const { return queue_count_ > 0; }
+
+  struct TickOutput {
+    RotorCommand<float> command{};
+    bool answered = false;  ///< a command was judged this tick: publish its answer now
+  };
+
+  TickOutput tick(std::uint64_t now_us, const StateInput<T>& in, LogRing& log, ModeLogRing& mode_log) {
+    FlightModeInputs<T> mi;
+    mi.now_us = now_us;
+    mi.has_state = in.has_state;
+    mi.state_time_us = in.time_us;
+    mi.state = in.state;
+    std::uint64_t received_wall_us = 0;
+    while (queue_count_ > 0) {
+      const Pending p = queue_[queue_head_];
+      queue_head_ = (queue_head_ + 1) % queue_.size();
+      --queue_count_;
+      has_link_ = true;
+      link_time_us_ = now_us;
+      if (p.command.kind == CommandKind::kNone) {
+        ++heartbeats_;
+        continue;
+      }
+      mi.command = p.command;
+      received_wall_us = p.received_wall_us;
+      break;
+    }
+    mi.has_link = has_link_;
+    mi.link_time_us = link_time_us_;
+    mi.health = health_;
+    const FlightMode before = app_.machine().mode();
+    const FlightModeCounters counters_before = app_.machine().counters();
+    const typename FlightApplication<T>::TickResult r = app_.tick(mi);
+    TickOutput out;
+    for (std::size_t i = 0; i < 4; ++i) out.command.rotor_speed_rad_s[i] = static_cast<float>(r.command.rotor_speed_rad_s[i]);
+    if (mi.command.kind != CommandKind::kNone) {
+      status_.last_command = mi.command.kind;
+      status_.last_result = r.mode.command_result;
+      status_.answer_count = static_cast<std::uint8_t>((status_.answer_count + 1U) & 7U);
+      out.answered = true;
+      if (answers_count_ < answers_.size()) {
+        answers_[answers_count_++] = Answer{now_us, received_wall_us, mi.command.kind, r.mode.command_result, before,
+                                            r.mode.mode};
+      }
+    }
+    if (r.mode.mode != before) note_transition(now_us, before, r.mode.mode, mi.command.kind, r.mode.command_result, counters_before);
+    status_.mode = r.mode.mode;
+    if (r.mode.drive == RotorDrive::kClosedLoop) {
+      if (r.mode.start_flight) closed_loop_tick_ = 0;
+      if (closed_loop_tick_ % position_divider_ == 0) {
+        log.push(make_controller_log_record(app_.controller().status(), in.time_us,
+                                            static_cast<std::uint32_t>(closed_loop_tick_), r.command));
+      }
+      ++closed_loop_tick_;
+      ++closed_loop_ticks_;
+    }
+    ModeLogRecord m;
+    m.tick_time_us = now_us;
+    m.mode = static_cast<std::uint8_t>(r.mode.mode);
+    m.drive = static_cast<std::uint8_t>(r.mode.drive);
+    const bool closed = r.mode.drive == RotorDrive::kClosedLoop;
+    for (int i = 0; i < 3; ++i) {
+      m.reference_m[static_cast<std::size_t>(i)] = closed ? static_cast<float>(r.mode.reference.position_m[i]) : kNoValue;
+      m.envelope_m[static_cast<std::size_t>(i)] = closed ? static_cast<float>(app_.controller().status().envelope_m[i]) : kNoValue;
+    }
+    m.rotor_command_rad_s = out.command.rotor_speed_rad_s;
+    if (!mode_log.push(m)) ++mode_log_dropped_;
+    ++ticks_;
+    return out;
+  }
+
+  /// The NodeStatus this node sends at now_us (uptime on the tick's clock).
+  protocol::NodeStatusMessage node_status(std::uint64_t now_us) const {
+    protocol::NodeStatusMessage s;
+    s.uptime_s = static_cast<std::uint32_t>(now_us / 1'000'000U);
+    s.health = node_health_of(status_.mode);
+    s.mode = protocol::NodeMode::kOperational;
+    s.vendor_specific_status_code = pack_flight_status(status_);
+    return s;
+  }
+
+  FlightMode mode() const { return app_.machine().mode(); }
+  std::uint64_t ticks() const { return ticks_; }
+  std::uint32_t mode_log_dropped() const { return mode_log_dropped_; }
+
+  /// fc_node.json's fields of this program (each line starts with " " and ends with ",\n").
+  void write_json(std::FILE* f) const {
+    const FlightModeCounters& c = app_.machine().counters();
+    std::fprintf(f, " \"ticks\": %llu, \"closed_loop_ticks\": %llu, \"flights_started\": %u, \"final_mode\": \"%s\","
+                 " \"kills\": %u, \"arms\": %u, \"heartbeats\": %u, \"command_queue_overflows\": %u,"
+                 " \"time_reversals\": %u,\n",
+                 static_cast<unsigned long long>(ticks_), static_cast<unsigned long long>(closed_loop_ticks_),
+                 app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms, heartbeats_, queue_overflows_,
+                 c.time_reversals);
+    std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": false, \"crystal_running\": true,"
+                 " \"watchdog_reset_unacknowledged\": false, \"escs_reporting\": true,"
+                 " \"why\": \"no fault record, crystal or watchdog on Linux; the SIL plant sends no esc.Status\"},\n");
+    std::fprintf(f, " \"command_results\": {");
+    print_counts(f, c.command_results, [](std::size_t i) { return command_result_name(static_cast<CommandResult>(i)); });
+    std::fprintf(f, "},\n \"arm_refusals\": {");
+    print_counts(f, c.arm_refusals, [](std::size_t i) { return command_result_name(static_cast<CommandResult>(i)); });
+    std::fprintf(f, "},\n \"command_frames\": {");
+    static constexpr const char* kFrameStatus[protocol::kFlightCommandDecodeStatusCount] = {
+        "accepted", "not_extended", "unknown_id", "unknown_source_node", "wrong_dlc", "not_single_frame",
+        "not_for_this_node", "unknown_kind", "unknown_reference", "invalid_position", "retransmission"};
+    for (std::size_t i = 0; i < protocol::kFlightCommandDecodeStatusCount; ++i) {
+      std::fprintf(f, "%s\"%s\": %u", i ? ", " : "", kFrameStatus[i],
+                   receiver_.count(static_cast<protocol::FlightCommandDecodeStatus>(i)));
+    }
+    std::fprintf(f, "},\n \"commands\": [");
+    for (std::size_t i = 0; i < answers_count_; ++i) {
+      const Answer& a = answers_[i];
+      std::fprintf(f, "%s\n  {\"at_s\": %.3f, \"received_wall_us\": %llu, \"kind\": \"%s\", \"result\": \"%s\","
+                   " \"mode_before\": \"%s\", \"mode_after\": \"%s\"}",
+                   i ? "," : "", static_cast<double>(a.at_us) * 1e-6, static_cast<unsigned long long>(a.received_wall_us),
+                   std::string_view(command_kind_name(a.kind)).data(), std::string_view(command_result_name(a.result)).data(),
+                   name(a.before), name(a.after));
+    }
+    std::fprintf(f, "],\n \"mode_transitions\": [");
+    for (std::size_t i = 0; i < transitions_count_; ++i) {
+      const Transition& t = transitions_[i];
+      std::fprintf(f, "%s\n  {\"at_s\": %.3f, \"from\": \"%s\", \"to\": \"%s\", \"cause\": \"%s\"}", i ? "," : "",
+                   static_cast<double>(t.at_us) * 1e-6, name(t.from), name(t.to), t.cause);
+    }
+    std::fprintf(f, "],\n \"mode_log\": {\"file\": \"mode_log.csv\", \"dropped\": %u},\n", mode_log_dropped_);
+  }
+
+ private:
+  static constexpr float kNoValue = __builtin_nanf("");
+  struct Pending {
+    FlightCommand<T> command{};
+    std::uint64_t received_wall_us = 0;
+  };
+  struct Answer {
+    std::uint64_t at_us, received_wall_us;
+    CommandKind kind;
+    CommandResult result;
+    FlightMode before, after;
+  };
+  struct Transition {
+    std::uint64_t at_us;
+    FlightMode from, to;
+    const char* cause;
+  };
+
+  static const char* name(FlightMode m) { return flight_mode_name(m).data(); }  // the names are literals
+
+  template <typename Counts, typename Name>
+  static void print_counts(std::FILE* f, const Counts& counts, Name name_of) {
+    bool first = true;
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      if (counts[i] == 0) continue;
+      std::fprintf(f, "%s\"%s\": %u", first ? "" : ", ", std::string_view(name_of(i)).data(), counts[i]);
+      first = false;
+    }
+  }
+
+  static const char* auto_cause_name(std::size_t i) {
+    static constexpr const char* kNames[kAutoTransitionCount] = {
+        "idle-timeout", "takeoff-complete", "path-complete", "touchdown", "state-lost",
+        "link-lost", "link-regained", "hold-timeout", "state-recovered", "descent-complete"};
+    return kNames[i];
+  }
+
+  void note_transition(std::uint64_t now_us, FlightMode from, FlightMode to, CommandKind kind, CommandResult result,
+                       const FlightModeCounters& before) {
+    const char* cause = "command";
+    const FlightModeCounters& after = app_.machine().counters();
+    for (std::size_t i = 0; i < kAutoTransitionCount; ++i) {
+      if (after.auto_transitions[i] != before.auto_transitions[i]) cause = auto_cause_name(i);
+    }
+    if (kind != CommandKind::kNone && result == CommandResult::kAccepted) cause = command_kind_name(kind).data();
+    if (transitions_count_ < transitions_.size()) transitions_[transitions_count_++] = Transition{now_us, from, to, cause};
+  }
+
+  FlightApplication<T> app_{};
+  protocol::FlightCommandReceiver receiver_{protocol::kFlightControllerNodeId, protocol::kGroundStationNodeId};
+  HealthInputs health_{};
+  std::array<Pending, 8> queue_{};
+  std::size_t queue_head_ = 0, queue_count_ = 0;
+  std::uint32_t queue_overflows_ = 0, heartbeats_ = 0;
+  bool has_link_ = false;
+  std::uint64_t link_time_us_ = 0;
+  FlightStatusCode status_{};
+  std::uint64_t position_divider_ = 5;
+  std::uint64_t closed_loop_tick_ = 0, closed_loop_ticks_ = 0, ticks_ = 0;
+  std::uint32_t mode_log_dropped_ = 0;
+  std::array<Answer, 128> answers_{};
+  std::size_t answers_count_ = 0;
+  std::array<Transition, 128> transitions_{};
+  std::size_t transitions_count_ = 0;
+};
+
+}  // namespace fc::app::linux_node

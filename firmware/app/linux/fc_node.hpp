@@ -1,0 +1,230 @@
+// fc_node: the flight-controller process of the SIL. The same FlightController<T> as the
+// in-process experiment and the STM32 image, behind SocketCAN (hal/linux) and the DroneCAN
+// protocol layer (firmware/protocol). What it flies is a program (fc_node_options.hpp):
+//  - commanded (default): the flight application's mode machine, from FlightCommand frames
+//    (commanded_program.hpp); NodeStatus at 1 Hz and after each answer carries the mode;
+//  - paper-experiment: the paper's experiment as the SIL always flew it
+//    (paper_experiment_program.hpp), what ./tools/sim runs.
+// The state comes in through one seam (state_input.hpp; here from StateLink, the CAN state
+// message); the run loops are in fc_node_loops.hpp, fc_node.json in fc_node_report.hpp.
+//
+// Controller log (docs/flight-log.md): after every tick that ran the position loop, the
+// tick pushes one ControllerLogRecord into a fixed-capacity lock-free ring; the run loop
+// drains the ring into DIR/controller_log.csv between ticks (commanded: also the mode log,
+// mode_log_record.hpp). A full ring drops the record and counts it; a log that cannot be
+// written does not stop the flight.
+//
+// The tick loops allocate nothing and do no stream I/O: all buffers are sized before.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <vector>
+
+#include "firmware/app/controller_log_record.hpp"
+#include "firmware/app/flight_controller.hpp"
+#include "firmware/app/linux/commanded_program.hpp"
+#include "firmware/app/linux/controller_log_writer.hpp"
+#include "firmware/app/linux/fc_node_options.hpp"
+#include "firmware/app/linux/mode_log_record.hpp"
+#include "firmware/app/linux/paper_experiment_program.hpp"
+#include "firmware/app/linux/state_input.hpp"
+#include "firmware/app/linux/state_link.hpp"
+#include "firmware/app/spsc_ring.hpp"
+#include "firmware/app/stm32f405/arming.hpp"
+#include "firmware/protocol/node_status.hpp"
+#include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/transfer_id.hpp"
+#include "hal/linux/monotonic_clock.hpp"
+#include "hal/linux/socketcan_bus.hpp"
+
+namespace fc::app::linux_node {
+
+inline constexpr std::uint32_t kLockstepSliceUs = 5'000;      // idle check while waiting for a sample
+inline constexpr std::uint64_t kIdleExitUs = 3'000'000;       // no state this long after having had one: exit
+inline constexpr std::uint64_t kStartupExitUs = 30'000'000;   // never any state: give up
+inline constexpr std::uint32_t kPeriodUs = 1000;
+// 1024 records = 5.1 s of the 200 Hz position loop: the run loop drains every tick, so
+// the ring fills only when the writer stalls that long.
+inline constexpr std::size_t kControllerLogCapacity = 1024;
+inline constexpr std::size_t kModeLogCapacity = 4096;  // 4.1 s of 1 kHz rows
+inline constexpr const char* kControllerLogName = "controller_log.csv";
+inline constexpr const char* kModeLogName = "mode_log.csv";
+
+template <typename T>
+class FcNode {
+ public:
+  // Lockstep: the bus has no timing of its own (the plant is the time master, and in
+  // user-mode Linux a sender can be descheduled between the frames of one sendmmsg), so
+  // a classic transfer may stay open up to the arming state timeout; real time keeps the
+  // protocol's 1 ms.
+  explicit FcNode(const FcNodeOptions& o)
+      : options_(o),
+        link_(o.state_format,
+              o.lockstep ? static_cast<std::uint32_t>(ArmingStateMachine::kStateTimeoutUs)
+                         : fc::protocol::VehicleStateReceiverConfig{}.transfer_timeout_us,
+              o.transfer_id_timeout_us) {}
+
+  int run();
+
+ private:
+  bool commanded() const { return options_.program == FlightProgram::kCommanded; }
+  /// The duration counts flight ticks (paper: since the vehicle armed itself) or every tick.
+  bool duration_reached() const {
+    return (commanded() ? commanded_.ticks() : paper_.flight_ticks()) >= flight_ticks_target_;
+  }
+  std::uint64_t ticks_flown() const { return commanded() ? commanded_.ticks() : paper_.flight_ticks(); }
+
+  /// The seam: this tick's state, from the CAN state link.
+  StateInput<T> state_input(std::uint64_t state_us) const {
+    StateInput<T> in;
+    in.has_state = link_.has_state();
+    in.time_us = state_us;
+    in.state = link_.latest_state();
+    return in;
+  }
+
+  // One flight-controller tick at time now_us (wall clock in real time, the sample clock in
+  // lockstep) on the newest sample, whose time on the same clock is state_us.
+  void tick(std::uint64_t now_us, std::uint64_t state_us, std::uint8_t command_transfer_id) {
+    fc::RotorCommand<float> command{};
+    if (commanded()) {
+      const auto out = commanded_.tick(now_us, state_input(state_us), log_ring_, mode_ring_);
+      command = out.command;
+      publish_status(now_us, out.answered);
+    } else {
+      paper_.set_sample_time_us(link_.latest_sample_time_us());
+      command = paper_.tick(now_us, state_input(state_us), log_ring_);
+    }
+    last_command_ = command;
+    send_command(command, command_transfer_id);
+    ++ticks_;
+  }
+
+  /// Lockstep, no state ever received, a command waiting: judge it now (it is refused for the
+  /// stale state) rather than let the ground station wait for a clock that does not run.
+  void answer_without_state() {
+    if (!commanded() || link_.has_state() || !commanded_.has_pending_command()) return;
+    const auto out = commanded_.tick(0, state_input(0), log_ring_, mode_ring_);
+    publish_status(0, out.answered);
+  }
+
+  /// NodeStatus on the tick's clock: every second, and at once with an answer.
+  void publish_status(std::uint64_t now_us, bool answered) {
+    const bool due = !status_sent_ || now_us >= next_status_us_;
+    if (!due && !answered) return;
+    if (due) {
+      next_status_us_ = (status_sent_ ? next_status_us_ : now_us) + fc::protocol::kNodeStatusPeriodUs;
+      if (next_status_us_ <= now_us) next_status_us_ = now_us + fc::protocol::kNodeStatusPeriodUs;  // after a gap
+      status_sent_ = true;
+    }
+    const fc::protocol::CanFrame f =
+        fc::protocol::encode_node_status(commanded_.node_status(now_us), status_tid_, fc::protocol::kFlightControllerNodeId);
+    status_tid_ = fc::protocol::next_transfer_id(status_tid_);  // per data type and node
+    if (bus_.try_send(f)) {
+      ++node_status_sent_;
+    } else {
+      ++node_status_not_sent_;
+    }
+  }
+
+  // The rings' consumers: between ticks, never inside one.
+  void drain_logs() {
+    drain_controller_log(log_ring_, log_writer_, log_scratch_);
+    ModeLogRecord r;
+    while (mode_ring_.pop(r)) {
+      if (mode_log_ == nullptr) continue;
+      if (!write_mode_log_row(mode_log_, r)) ++mode_log_write_errors_;
+    }
+  }
+
+  void send_command(const fc::RotorCommand<float>& command, std::uint8_t transfer_id) {
+    fc::protocol::RawCommandEncodeFlags flags;
+    const fc::protocol::CanFrame frame =
+        fc::protocol::encode_raw_command(command, scaling_, transfer_id, fc::protocol::kFlightControllerNodeId, &flags);
+    encode_nan_ += flags.nan_count;
+    encode_clamped_ += flags.clamped_count;
+    if (!bus_.try_send(frame)) ++commands_not_sent_;
+  }
+
+  // Feeds n frames; true when a valid sample completed. A sample rejected only for an
+  // invalid value is remembered in invalid_sample_* (lockstep still ticks on it). Ground
+  // station commands go to the commanded program.
+  bool feed(std::size_t n) {
+    bool completed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      fc::protocol::CanFrame classic;
+      if (commanded() && fc::protocol::to_classic(frames_[i], classic) &&
+          commanded_.offer_frame(classic, timestamps_[i])) {
+        continue;
+      }
+      if (link_.accept(frames_[i], timestamps_[i])) {
+        completed = true;
+        have_invalid_sample_ = false;
+      } else if (link_.latest_invalid_sample(invalid_sample_us_, invalid_sample_transfer_id_)) {
+        have_invalid_sample_ = true;
+      }
+    }
+    return completed;
+  }
+
+  // Lockstep, before ticking on a valid sample: if the plant's clock moved on by more than
+  // a tick since the last one (it ran ticks without us), judge that gap by the firmware's
+  // rule, as a real-time controller would have judged it tick by tick.
+  void check_sample_gap(std::uint64_t sample_us) {
+    if (commanded()) {
+      StateInput<T> in = state_input(last_valid_sample_us_);
+      commanded_.tick(sample_us, in, log_ring_, mode_ring_);
+      return;
+    }
+    paper_.judge_gap(sample_us, last_valid_sample_us_, link_.latest_state());
+  }
+
+  int run_lockstep();
+  int run_realtime();
+  void write_json();
+
+  FcNodeOptions options_;
+  fc::hal::linux_host::SocketCanBus bus_;
+  fc::hal::linux_host::LinuxMonotonicClock clock_;
+  StateLink<T> link_;
+  PaperExperimentProgram<T, kControllerLogCapacity> paper_{};
+  CommandedProgram<T, kControllerLogCapacity, kModeLogCapacity> commanded_{};
+  fc::SpscRing<fc::ControllerLogRecord<T>, kControllerLogCapacity> log_ring_{};
+  fc::ControllerLogRecord<T> log_scratch_{};
+  ControllerLogWriter log_writer_;
+  bool log_open_failed_ = false;
+  fc::SpscRing<ModeLogRecord, kModeLogCapacity> mode_ring_{};
+  std::FILE* mode_log_ = nullptr;
+  std::uint64_t mode_log_write_errors_ = 0;
+  std::uint64_t position_divider_ = 5;
+  fc::RotorCommand<float> last_command_{};
+  const fc::protocol::RawCommandScaling scaling_{};
+  std::array<fc::protocol::CanAnyFrame, fc::hal::linux_host::SocketCanBus::kMaxBatch> frames_{};
+  std::array<std::uint64_t, fc::hal::linux_host::SocketCanBus::kMaxBatch> timestamps_{};
+  std::vector<std::uint32_t> jitter_us_;  // sized once before the loop
+  std::size_t jitter_count_ = 0;
+
+  std::uint64_t flight_ticks_target_ = 0;
+  std::uint8_t own_transfer_id_ = 0;
+  std::uint8_t status_tid_ = 0;
+  bool status_sent_ = false;
+  std::uint64_t next_status_us_ = 0, node_status_sent_ = 0, node_status_not_sent_ = 0;
+  std::uint64_t ticks_ = 0;
+  std::uint64_t lockstep_ticks_ = 0, wait_slices_without_state_ = 0, repeated_answers_ = 0, invalid_sample_ticks_ = 0;
+  std::uint64_t last_valid_sample_us_ = 0;
+  bool have_invalid_sample_ = false;
+  std::uint64_t invalid_sample_us_ = 0;
+  std::uint8_t invalid_sample_transfer_id_ = 0;
+  std::uint64_t commands_not_sent_ = 0, encode_nan_ = 0, encode_clamped_ = 0;
+  std::uint64_t start_us_ = 0, end_us_ = 0, first_state_us_ = 0;
+  std::uint64_t missed_expirations_ = 0, deadline_misses_ = 0, timer_syscalls_ = 0;
+  long long proc_rx_start_ = -1, proc_rx_end_ = -1;
+  const char* ended_by_ = "running";
+};
+
+}  // namespace fc::app::linux_node
+
+#include "firmware/app/linux/fc_node_loops.hpp"
+#include "firmware/app/linux/fc_node_report.hpp"

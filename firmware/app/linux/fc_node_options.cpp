@@ -1,0 +1,47 @@
+#include "firmware/app/linux/fc_node_options.hpp"
+
+#include <cstdio>
+#include <string_view>
+
+namespace fc::app::linux_node {
+
+void print_fc_node_usage() {
+  std::puts("usage: fc_node [--interface vcan0] [--mode lockstep|realtime] [--duration S]\n"
+            "               [--precision float|double] [--state-format fd|classic]\n"
+            "               [--transfer-id-timeout-ms MS] [--config paper|flight]\n"
+            "               [--flight commanded|paper-experiment] [--out DIR]\n"
+            "  --flight commanded (default): the mode machine flies what FlightCommand frames from the\n"
+            "      ground station (node 100) command; NodeStatus at 1 Hz carries the mode.\n"
+            "  --flight paper-experiment: the paper's experiment (arms itself after 0.5 s of state and\n"
+            "      flies the paper's helix from t = 0), what ./tools/sim flies.");
+}
+
+bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
+  using fc::hal::linux_host::to_long;
+  long ms = 0;
+  const bool ok = fc::hal::linux_host::parse_sil_node_command_line(
+      argc, argv, print_fc_node_usage, o, [&](std::string_view name, std::string_view v) {
+        if (name == "--precision") {
+          if (v != "float" && v != "double") return false;
+          o.use_double = v == "double";
+        } else if (name == "--state-format") {
+          if (v != "fd" && v != "classic") return false;
+          o.state_format = v == "fd" ? StateFormat::kFd : StateFormat::kClassic;
+        } else if (name == "--config") {
+          if (v != "paper" && v != "flight") return false;
+          o.flight_config = v == "flight";
+        } else if (name == "--flight") {
+          if (v != "commanded" && v != "paper-experiment") return false;
+          o.program = v == "commanded" ? FlightProgram::kCommanded : FlightProgram::kPaperExperiment;
+        } else if (name == "--transfer-id-timeout-ms") {
+          if (!to_long(v, 1, 3'600'000, ms)) return false;
+          o.transfer_id_timeout_us = static_cast<std::uint32_t>(ms) * 1000U;
+        } else {
+          return false;
+        }
+        return true;
+      });
+  return ok && o.duration_s > 0.0;
+}
+
+}  // namespace fc::app::linux_node

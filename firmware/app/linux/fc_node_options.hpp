@@ -1,0 +1,35 @@
+// fc_node's command line: the options, their defaults and the one parser (every value
+// checked; an unknown option, a missing value or a bad number is refused, exit status 2).
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/app/linux/state_link.hpp"
+#include "hal/linux/command_line.hpp"
+
+namespace fc::app::linux_node {
+
+/// What fc_node flies.
+enum class FlightProgram : std::uint8_t {
+  kCommanded,        ///< the mode machine (FlightApplication), from FlightCommand frames on the bus
+  kPaperExperiment,  ///< the paper's experiment: arms itself after 0.5 s of state, flies its helix from t = 0
+};
+
+inline const char* flight_program_name(FlightProgram p) {
+  return p == FlightProgram::kCommanded ? "commanded" : "paper-experiment";
+}
+
+struct FcNodeOptions : fc::hal::linux_host::SilNodeOptions {
+  bool use_double = false;
+  bool flight_config = false;  ///< --config flight: FlightControllerConfig::flight()
+  StateFormat state_format = StateFormat::kFd;
+  std::uint32_t transfer_id_timeout_us = 16'000;
+  FlightProgram program = FlightProgram::kCommanded;
+};
+
+void print_fc_node_usage();
+
+/// False on any refused option (the caller prints the usage and exits 2).
+bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o);
+
+}  // namespace fc::app::linux_node

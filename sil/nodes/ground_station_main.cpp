@@ -1,0 +1,316 @@
+// ground_station: the command-line ground tool of the SIL. Sends ppcfc.FlightCommand frames
+// (firmware/protocol/flight_command.hpp) to the flight controller over SocketCAN, keeps the
+// link alive with heartbeats, and reads the node's uavcan.protocol.NodeStatus: the mode and
+// the answer to each command (firmware/app/flight_status_code.hpp).
+//
+//   ground_station [--interface vcan0] [--node 10] [--out FILE.json]
+//                  (--script FILE | --run "arm; takeoff 1.5; wait-mode hover")
+//
+// Script steps: sil/nodes/ground_station_script.hpp. Prints one line per command answer and
+// per mode change; --out writes every event and every NodeStatus received (uptime, wall time).
+// Exit status: 0 the script ran and every `expect` held; 1 a step failed (no answer within
+// 5 s, an expectation not met, a wait timed out, the bus failed); 2 a bad command line/script.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "firmware/app/flight_command_from_bus.hpp"
+#include "firmware/app/flight_status_code.hpp"
+#include "firmware/protocol/flight_command.hpp"
+#include "firmware/protocol/node_status.hpp"
+#include "firmware/protocol/transfer_id.hpp"
+#include "hal/linux/command_line.hpp"
+#include "hal/linux/monotonic_clock.hpp"
+#include "hal/linux/socketcan_bus.hpp"
+#include "sil/nodes/ground_station_script.hpp"
+
+namespace {
+
+using fc::app::CommandResult;
+using fc::app::FlightMode;
+using fc::app::FlightStatusCode;
+using sil::ground::Step;
+using sil::ground::StepKind;
+
+constexpr std::uint64_t kAnswerTimeoutUs = 5'000'000;
+constexpr std::uint64_t kHeartbeatPeriodUs = 50'000;  // 20 Hz of wall time: the link timeout is 1 s of node time
+
+struct Options {
+  std::string interface_name = "vcan0";
+  long node_id = fc::protocol::kFlightControllerNodeId;
+  std::string out;
+  std::string script;
+};
+
+void usage() {
+  std::puts("usage: ground_station [--interface vcan0] [--node 10] [--out FILE.json]\n"
+            "                      (--script FILE | --run \"step; step; ...\")\n"
+            "steps: arm | disarm | kill | hold | land | takeoff H | goto X Y Z | start REFERENCE\n"
+            "       | expect RESULT | wait-mode MODE [TIMEOUT_S] | wait-node-s S | sleep S\n"
+            "       | heartbeat on|off | shell COMMAND");
+}
+
+struct Event {
+  double wall_s;
+  std::string text;  ///< a JSON object's members
+};
+
+class GroundStation {
+ public:
+  explicit GroundStation(const Options& o) : options_(o) {}
+
+  int run(const std::vector<Step>& steps) {
+    const fc::protocol::AcceptanceFilter filter =
+        fc::protocol::node_status_filter(static_cast<std::uint8_t>(options_.node_id));
+    fc::hal::linux_host::SocketCanOptions so;
+    so.interface_name = options_.interface_name.c_str();
+    so.filters = &filter;
+    so.filter_count = 1;
+    if (!bus_.open(so)) {
+      std::fprintf(stderr, "ground_station: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
+                   std::strerror(errno));
+      return 1;
+    }
+    start_us_ = clock_.now_us();
+    int rc = 0;
+    for (const Step& s : steps) {
+      if (!execute(s)) {
+        rc = 1;
+        break;
+      }
+    }
+    write_json(rc);
+    return rc;
+  }
+
+ private:
+  double wall_s() const { return static_cast<double>(clock_.now_us() - start_us_) * 1e-6; }
+
+  void event(const std::string& json_members) { events_.push_back(Event{wall_s(), json_members}); }
+
+  void send(const fc::app::FlightCommand<double>& c) {
+    const fc::protocol::FlightCommandMessage m =
+        fc::app::to_flight_command_message(c, static_cast<std::uint8_t>(options_.node_id));
+    const fc::protocol::CanFrame f = fc::protocol::encode_flight_command(m, tid_, fc::protocol::kGroundStationNodeId);
+    tid_ = fc::protocol::next_transfer_id(tid_);  // one counter: one data type from one node
+    if (!bus_.try_send(f)) ++send_failures_;
+  }
+
+  void heartbeat_if_due() {
+    if (!heartbeat_on_) return;
+    const std::uint64_t now = clock_.now_us();
+    if (now < next_heartbeat_us_) return;
+    next_heartbeat_us_ = now + kHeartbeatPeriodUs;
+    send(fc::app::FlightCommand<double>{});  // kind none: a heartbeat
+    ++heartbeats_;
+  }
+
+  /// Receives for up to timeout_us (heartbeats go on); true if a NodeStatus arrived.
+  bool poll(std::uint32_t timeout_us) {
+    heartbeat_if_due();
+    std::array<fc::protocol::CanFrame, 16> frames{};
+    std::array<std::uint64_t, 16> ts{};
+    const std::size_t n = bus_.receive_batch_wait(frames.data(), ts.data(), frames.size(), timeout_us);
+    bool got = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      fc::protocol::NodeStatusMessage m;
+      FlightStatusCode code;
+      if (!fc::protocol::decode_node_status(frames[i], static_cast<std::uint8_t>(options_.node_id), m) ||
+          !fc::app::unpack_flight_status(m.vendor_specific_status_code, code)) {
+        ++foreign_frames_;
+        continue;
+      }
+      got = true;
+      statuses_.push_back({wall_s(), m.uptime_s, code});
+      if (!have_status_ || code.mode != status_.mode) {
+        std::printf("ground_station: node %ld mode %s (uptime %u s, health %u)\n", options_.node_id,
+                    fc::app::flight_mode_name(code.mode).data(), m.uptime_s, static_cast<unsigned>(m.health));
+        event("\"event\": \"mode\", \"mode\": \"" + std::string(fc::app::flight_mode_name(code.mode)) +
+              "\", \"uptime_s\": " + std::to_string(m.uptime_s));
+      }
+      status_ = code;
+      uptime_s_ = m.uptime_s;
+      have_status_ = true;
+    }
+    std::fflush(stdout);
+    return got;
+  }
+
+  bool command(const Step& s) {
+    const std::uint8_t answers_before = status_.answer_count;
+    const bool had_status = have_status_;
+    send(s.command);
+    const std::uint64_t deadline = clock_.now_us() + kAnswerTimeoutUs;
+    while (clock_.now_us() < deadline) {
+      poll(20'000);
+      const bool new_answer = have_status_ && (!had_status || status_.answer_count != answers_before) &&
+                              status_.last_command == s.command.kind;
+      if (!new_answer) continue;
+      last_result_ = status_.last_result;
+      std::printf("ground_station: %s -> %s (mode %s)\n", s.text.c_str(),
+                  fc::app::command_result_name(last_result_).data(), fc::app::flight_mode_name(status_.mode).data());
+      event("\"event\": \"answer\", \"step\": \"" + s.text + "\", \"result\": \"" +
+            std::string(fc::app::command_result_name(last_result_)) + "\", \"mode\": \"" +
+            std::string(fc::app::flight_mode_name(status_.mode)) + "\"");
+      return true;
+    }
+    std::printf("ground_station: %s -> no answer within %.0f s\n", s.text.c_str(), kAnswerTimeoutUs * 1e-6);
+    event("\"event\": \"no-answer\", \"step\": \"" + s.text + "\"");
+    return false;
+  }
+
+  bool execute(const Step& s) {
+    switch (s.kind) {
+      case StepKind::kCommand:
+        return command(s);
+      case StepKind::kExpect: {
+        const bool ok = last_result_ == s.expected;
+        if (!ok) {
+          std::printf("ground_station: expected %s, got %s\n", fc::app::command_result_name(s.expected).data(),
+                      fc::app::command_result_name(last_result_).data());
+        }
+        event(std::string("\"event\": \"expect\", \"expected\": \"") + std::string(fc::app::command_result_name(s.expected)) +
+              "\", \"ok\": " + (ok ? "true" : "false"));
+        return ok;
+      }
+      case StepKind::kWaitMode: {
+        const std::uint64_t deadline = clock_.now_us() + static_cast<std::uint64_t>(s.seconds * 1e6);
+        while (!(have_status_ && status_.mode == s.mode)) {
+          if (clock_.now_us() >= deadline) {
+            std::printf("ground_station: %s: timed out in mode %s\n", s.text.c_str(),
+                        have_status_ ? fc::app::flight_mode_name(status_.mode).data() : "(no NodeStatus)");
+            event("\"event\": \"wait-timeout\", \"step\": \"" + s.text + "\"");
+            return false;
+          }
+          poll(20'000);
+        }
+        return true;
+      }
+      case StepKind::kWaitNodeSeconds: {
+        while (!have_status_) poll(20'000);
+        const std::uint64_t target = uptime_s_ + static_cast<std::uint64_t>(std::ceil(s.seconds));
+        const std::uint64_t deadline = clock_.now_us() + static_cast<std::uint64_t>((s.seconds + 30.0) * 1e6);
+        while (uptime_s_ < target) {
+          if (clock_.now_us() >= deadline) return false;
+          poll(20'000);
+        }
+        return true;
+      }
+      case StepKind::kSleep: {
+        const std::uint64_t until = clock_.now_us() + static_cast<std::uint64_t>(s.seconds * 1e6);
+        while (clock_.now_us() < until) poll(10'000);
+        return true;
+      }
+      case StepKind::kHeartbeat:
+        heartbeat_on_ = s.on;
+        return true;
+      case StepKind::kShell: {
+        const int rc = std::system(s.text.c_str());
+        event("\"event\": \"shell\", \"exit\": " + std::to_string(rc));
+        return rc == 0;
+      }
+    }
+    return false;
+  }
+
+  void write_json(int rc) const {
+    if (options_.out.empty()) return;
+    std::FILE* f = std::fopen(options_.out.c_str(), "w");
+    if (f == nullptr) return;
+    std::fprintf(f, "{\"exit\": %d, \"heartbeats\": %llu, \"send_failures\": %llu, \"foreign_frames\": %llu,\n \"events\": [", rc,
+                 static_cast<unsigned long long>(heartbeats_), static_cast<unsigned long long>(send_failures_),
+                 static_cast<unsigned long long>(foreign_frames_));
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      std::fprintf(f, "%s\n  {\"wall_s\": %.3f, %s}", i ? "," : "", events_[i].wall_s, events_[i].text.c_str());
+    }
+    std::fprintf(f, "],\n \"node_status\": [");
+    for (std::size_t i = 0; i < statuses_.size(); ++i) {
+      const auto& s = statuses_[i];
+      std::fprintf(f, "%s[%.3f, %u, \"%s\", %u]", i ? ", " : "", s.wall_s, s.uptime_s,
+                   fc::app::flight_mode_name(s.code.mode).data(), static_cast<unsigned>(s.code.answer_count));
+    }
+    std::fprintf(f, "]}\n");
+    std::fclose(f);
+  }
+
+  struct StatusSeen {
+    double wall_s;
+    std::uint32_t uptime_s;
+    FlightStatusCode code;
+  };
+
+  Options options_;
+  fc::hal::linux_host::SocketCanBus bus_;
+  fc::hal::linux_host::LinuxMonotonicClock clock_;
+  std::uint64_t start_us_ = 0;
+  std::uint8_t tid_ = 0;
+  bool heartbeat_on_ = true;
+  std::uint64_t next_heartbeat_us_ = 0, heartbeats_ = 0, send_failures_ = 0, foreign_frames_ = 0;
+  bool have_status_ = false;
+  FlightStatusCode status_{};
+  std::uint32_t uptime_s_ = 0;
+  CommandResult last_result_ = CommandResult::kNoCommand;
+  std::vector<Event> events_;
+  std::vector<StatusSeen> statuses_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  std::string script_file, inline_script;
+  const fc::hal::linux_host::CommandLine command_line(argc, argv);
+  command_line.exit_on_help(usage);
+  const bool ok = command_line.parse({}, [&](std::string_view name, std::string_view v) {
+    if (name == "--interface") {
+      o.interface_name = v;
+    } else if (name == "--node") {
+      return fc::hal::linux_host::to_long(v, 1, 127, o.node_id);
+    } else if (name == "--out") {
+      o.out = v;
+    } else if (name == "--script") {
+      script_file = v;
+    } else if (name == "--run") {
+      inline_script = v;
+    } else {
+      return false;
+    }
+    return true;
+  });
+  if (!ok || script_file.empty() == inline_script.empty()) {
+    usage();
+    return 2;
+  }
+  std::string text;
+  if (!script_file.empty()) {
+    std::ifstream in(script_file);
+    if (!in) {
+      std::fprintf(stderr, "ground_station: cannot read %s\n", script_file.c_str());
+      return 2;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  } else {
+    text = inline_script;
+    for (char& c : text) {
+      if (c == ';') c = '\n';
+    }
+  }
+  std::vector<Step> steps;
+  std::string error;
+  if (!sil::ground::parse_script(text, steps, error)) {
+    std::fprintf(stderr, "ground_station: bad %s\n", error.c_str());
+    return 2;
+  }
+  GroundStation gs(o);
+  return gs.run(steps);
+}
