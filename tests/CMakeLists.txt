@@ -42,6 +42,13 @@ add_test(NAME sim_outputs COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sim_outpu
 set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "FC_SIM_BUILD_DIR=${CMAKE_BINARY_DIR};FC_SIM_OUT=${CMAKE_BINARY_DIR}/sim_outputs_test")
 
+# The flight application over vcan, scripted with ground_station: arm refused before the
+# state, arm, takeoff from the ground, hover, helix from the hover point, land, touchdown,
+# kill, state loss in hover, no re-arm, NodeStatus at 1 Hz (needs tools/bootstrap sil).
+add_test(NAME flight_modes_vcan COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_flight_modes.sh)
+set_tests_properties(flight_modes_vcan PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/flight_modes_test")
+
 # The SIL flies the flight configuration with mocap sensing and 20 ms of rotor lag applied
 # by the plant process, sample for sample equal to its in-process twin (needs tools/bootstrap sil).
 add_test(NAME sil_flight_config COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_flight_config.sh)

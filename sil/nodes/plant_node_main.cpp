@@ -28,6 +28,7 @@
 // and takeoff are real (QuadrotorPlant::rest_on_ground). The plant does not know the
 // commanded reference, so it writes no plant_summary.json (its metrics are against the
 // paper's helix) and its CSV's reference columns are NaN.
+// SIGTERM then ends the run at the next tick with every output written.
 // --sensor-fault-on-signal: each SIGUSR1 toggles a sensor fault (every state sent with a NaN
 // position, as --invalid-state-after-s), so a script cuts the state at a moment it chooses.
 //
@@ -85,6 +86,10 @@ constexpr double kGroundZ_m = 0.0;  // --start-on-ground: the ground plane (z do
 // --sensor-fault-on-signal: SIGUSR1 toggles the fault (read once per tick).
 volatile std::sig_atomic_t g_sensor_fault_toggles = 0;
 extern "C" void on_sensor_fault_signal(int) { g_sensor_fault_toggles = g_sensor_fault_toggles + 1; }
+// --start-on-ground: SIGTERM ends the run at the next tick, outputs written (a scripted
+// flight ends when its script does, not at a guessed duration).
+volatile std::sig_atomic_t g_terminate = 0;
+extern "C" void on_terminate_signal(int) { g_terminate = 1; }
 
 // Lockstep: the plant waits (wall time) for the command answering this tick's state. If it
 // does not come within kCommandWaitUs, the sample may have been lost (a flood) or the
@@ -222,6 +227,8 @@ class PlantNode {
     if (options_.start_on_ground) {
       vehicle_.set_ground(kGroundZ_m);
       held_ = false;  // no launch stand: the vehicle stands on the ground, the clock runs
+      release_us_ = clock_.now_us();
+      std::signal(SIGTERM, on_terminate_signal);
     }
     if (options_.sensor_fault_on_signal) std::signal(SIGUSR1, on_sensor_fault_signal);
     start_us_ = clock_.now_us();
@@ -301,6 +308,10 @@ class PlantNode {
       log.add(flight_tick_, t_s, truth, ref, envelope_, no_status, speeds, vehicle_.total_disturbance_force_N());
       if (flight_tick_ == flight_ticks_) {
         ended_by_ = "duration";
+        break;
+      }
+      if (g_terminate != 0) {
+        ended_by_ = "terminated";
         break;
       }
       if (esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + kLinkLostExitTicks) {

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Runs inside ONE sil/vcan/with_vcan boot for tests/sil/test_flight_modes.sh: the commanded
+# flights of fc_node (--flight commanded, the default), scripted with ground_station, against
+# plant_node standing on the ground (--start-on-ground), lockstep. Usage: flight_modes_guest.sh OUT BUILD
+set -u
+out=$1 build=$2
+ROOT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+fc=$build/firmware/app/linux/fc_node
+plant=$build/sil/nodes/plant_node
+gs=$build/sil/nodes/ground_station
+log() { printf 'flight_modes_guest: %s\n' "$*" >&2; }
+
+# Waits until fc_node's socket is bound (its two filters are listed), at most 5 s.
+wait_bound() {
+    for ((i = 0; i < 250; i++)); do
+        (($(grep -c "^ *vcan0 " /proc/net/can/rcvlist_fil 2>/dev/null) >= $1)) && return 0
+        sleep 0.02
+    done
+    return 1
+}
+
+# --- Flight M: the mission under the paper's disturbances (the plant's default scenario).
+log "flight M: arm refused, arm, takeoff, hover, helix, land, touchdown; arm, takeoff, kill"
+mkdir -p "$out/m"
+"$fc" --duration 600 --out "$out/m" & f=$!
+wait_bound 2 || log "fc_node did not bind"
+# Before any state: the arm must be refused with the reason.
+"$gs" --out "$out/m/gs_before_state.json" --run "arm; expect state-stale" >"$out/m/gs_before_state.log"
+echo "m_gs_before $?" >>"$out/guest_status"
+"$plant" --start-on-ground --duration 600 --log-every 5 --out "$out/m" & p=$!
+"$gs" --out "$out/m/gs.json" --script "$ROOT_DIR/tests/sil/flight_modes_mission.gs" >"$out/m/gs.log"
+echo "m_gs $?" >>"$out/guest_status"
+kill -TERM $p; wait $p; echo "m_plant $?" >>"$out/guest_status"
+wait $f; echo "m_fc $?" >>"$out/guest_status"
+
+# --- Flight S: state loss in hover, in still air (the paper's disturbances off: the open-loop
+# descent is bounded only without disturbance torques, docs/flight-modes.md §3).
+log "flight S: state loss in hover (still air), failsafe descent, no re-arm"
+mkdir -p "$out/s"
+"$fc" --duration 600 --out "$out/s" & f=$!
+wait_bound 2 || log "fc_node did not bind"
+"$plant" --start-on-ground --sensor-fault-on-signal --disturbance-amplitude-scale 0 --duration 600 --log-every 5 \
+    --out "$out/s" & p=$!
+PLANT_PID=$p "$gs" --out "$out/s/gs.json" --script "$ROOT_DIR/tests/sil/flight_modes_state_loss.gs" >"$out/s/gs.log"
+echo "s_gs $?" >>"$out/guest_status"
+kill -TERM $p; wait $p; echo "s_plant $?" >>"$out/guest_status"
+wait $f; echo "s_fc $?" >>"$out/guest_status"
+exit 0
