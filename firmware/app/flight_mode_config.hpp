@@ -40,6 +40,10 @@ struct FlightModeConfig {
   T max_goto_distance_m = T(20);       ///< a go-to farther from the hover point is a bad argument
   /// Speed and acceleration of takeoff and go-to segments (rest-to-rest, minimum jerk).
   MinimumJerkLimits<T> segment_limits{T(0.5), T(0.5)};
+  /// Hold, land or a lost link while a reference moves: the reference stops smoothly from its
+  /// velocity and acceleration (braking_offset.hpp) over at least this long, at most about 0.6
+  /// segment_limits.max_accel_m_s2 (from a constant speed); goto and start-reference wait until it has stopped.
+  T brake_min_duration_s = T(1);
   T arrival_tolerance_m = T(0.05);     ///< takeoff is complete within this of the takeoff point
   T arrival_speed_m_s = T(0.1);        ///< ... and slower than this
 
@@ -76,7 +80,7 @@ struct FlightModeConfig {
     const bool times = pos(state_timeout_s) && pos(link_timeout_s) &&
                        pos(idle_disarm_after_s) && pos(land_ramp_s) && pos(touchdown_confirm_s) &&
                        pos(link_hold_s) && pos(descent_ramp_s) && pos(descent_stop_after_s) &&
-                       pos(state_recovery_s) && descent_ramp_s <= descent_stop_after_s;
+                       pos(state_recovery_s) && pos(brake_min_duration_s) && descent_ramp_s <= descent_stop_after_s;
     const bool limits = in(tilt_max_rad, T(0.01), T(1.4)) && pos(lift_min_over_weight) &&
                         lift_min_over_weight < T(1) && lift_max_over_weight > T(1) &&
                         math::is_finite(lift_max_over_weight) && in(reference_authority_share, T(0.01), T(1));

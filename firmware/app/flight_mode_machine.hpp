@@ -21,6 +21,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/braking_offset.hpp"
 #include "firmware/app/failsafe_descent.hpp"
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/app/flight_mode.hpp"
@@ -131,6 +132,11 @@ class FlightModeMachine {
   void start_hover(const Vec3<T>& point_m, T yaw_rad);
   void start_land(const Vec3<T>& from_m, T yaw_rad);
   PositionReference<T> land_reference(T elapsed_s) const;
+  /// Starts the smooth stop of the last closed-loop reference (braking_offset.hpp) and
+  /// returns the point it stops at.
+  Vec3<T> begin_brake(std::uint64_t now_us);
+  /// `base` with the running stop added (base + s(t) - D, its velocity and acceleration).
+  PositionReference<T> with_brake(PositionReference<T> base, std::uint64_t now_us) const;
   bool settled_at_hover(const VehicleState<T>& s) const;
   bool touchdown_now(const VehicleState<T>& s, const PositionReference<T>& ref) const;
   FlightModeOutput<T> output(const FlightModeInputs<T>& in);
@@ -157,6 +163,9 @@ class FlightModeMachine {
   bool recovery_holding_ = false;
   std::uint64_t recovery_since_us_ = 0;
   bool start_flight_pending_ = false;
+  bool braking_ = false;  ///< hover, failsafe-hold or land is still stopping the previous reference
+  BrakingOffset<T> brake_{};
+  std::uint64_t brake_since_us_ = 0;
   FlightModeCounters counters_{};
 };
 

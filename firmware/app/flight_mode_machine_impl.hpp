@@ -35,6 +35,8 @@ T FlightModeMachine<T>::seconds_since(std::uint64_t since_us, std::uint64_t now_
 
 template <typename T>
 void FlightModeMachine<T>::enter(FlightMode mode, std::uint64_t now_us) {
+  // A stop runs on only through the modes that hold or land from where it ends.
+  if (mode != FlightMode::kHover && mode != FlightMode::kFailsafeHold && mode != FlightMode::kLand) braking_ = false;
   mode_ = mode;
   mode_since_us_ = now_us;
   touchdown_holding_ = false;
@@ -107,6 +109,25 @@ PositionReference<T> FlightModeMachine<T>::land_reference(T elapsed_s) const {
 }
 
 template <typename T>
+Vec3<T> FlightModeMachine<T>::begin_brake(std::uint64_t now_us) {
+  brake_ = BrakingOffset<T>::from(last_reference_.velocity_m_s, last_reference_.accel_m_s2,
+                                  config_.segment_limits.max_accel_m_s2, config_.brake_min_duration_s);
+  brake_since_us_ = now_us;
+  braking_ = true;
+  return last_reference_.position_m + brake_.final_offset_m();
+}
+
+template <typename T>
+PositionReference<T> FlightModeMachine<T>::with_brake(PositionReference<T> base, std::uint64_t now_us) const {
+  if (!braking_) return base;
+  const PositionReference<T> b = brake_.at(seconds_since(brake_since_us_, now_us));
+  base.position_m += b.position_m - brake_.final_offset_m();
+  base.velocity_m_s += b.velocity_m_s;
+  base.accel_m_s2 += b.accel_m_s2;
+  return base;
+}
+
+template <typename T>
 CommandResult FlightModeMachine<T>::start_segment(const Vec3<T>& from_m, const Vec3<T>& to_m, T yaw_rad) {
   ReferenceParams params = shapes_;
   params.kind = ReferenceKind::kWaypoints;
@@ -162,7 +183,7 @@ void FlightModeMachine<T>::apply_conditions(const FlightModeInputs<T>& in, const
   if (!f.state_ok) return auto_transition(AutoTransition::kStateLost, FlightMode::kFailsafeDescent, now);
   const bool flying_a_reference = mode_ == FlightMode::kTakeoff || mode_ == FlightMode::kTrajectory;
   if (!f.link_ok && (flying_a_reference || mode_ == FlightMode::kHover)) {
-    if (flying_a_reference) start_hover(last_reference_.position_m, last_reference_.yaw_rad);
+    if (flying_a_reference) start_hover(begin_brake(now), last_reference_.yaw_rad);
     return auto_transition(AutoTransition::kLinkLost, FlightMode::kFailsafeHold, now);
   }
   switch (mode_) {
@@ -191,7 +212,7 @@ void FlightModeMachine<T>::apply_conditions(const FlightModeInputs<T>& in, const
       }
       return;
     case FlightMode::kLand: {
-      if (!touchdown_now(in.state, land_reference(elapsed_s))) {
+      if (!touchdown_now(in.state, with_brake(land_reference(elapsed_s), now))) {
         touchdown_holding_ = false;
         return;
       }
@@ -249,7 +270,7 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
         case FlightMode::kTakeoff:
         case FlightMode::kTrajectory:
         case FlightMode::kLand:
-          start_hover(last_reference_.position_m, last_reference_.yaw_rad);
+          start_hover(begin_brake(now), last_reference_.yaw_rad);
           [[fallthrough]];
         case FlightMode::kHover:
         case FlightMode::kFailsafeHold:
@@ -263,7 +284,7 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       if (!c.position_m.allFinite() || (c.position_m - hover_point_m_).norm() > config_.max_goto_distance_m) {
         return CommandResult::kBadArgument;
       }
-      if (!settled_at_hover(in.state)) return CommandResult::kNotSettled;
+      if (braking_ || !settled_at_hover(in.state)) return CommandResult::kNotSettled;
       const CommandResult started = start_segment(hover_point_m_, c.position_m, hover_yaw_rad_);
       if (started != CommandResult::kAccepted) return started;
       enter(FlightMode::kTrajectory, now);
@@ -272,7 +293,7 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
     case CommandKind::kStartReference: {
       if (mode_ != FlightMode::kHover) return CommandResult::kWrongMode;
       if (reference_kind_name(c.reference) == "unknown") return CommandResult::kBadArgument;
-      if (!settled_at_hover(in.state)) return CommandResult::kNotSettled;
+      if (braking_ || !settled_at_hover(in.state)) return CommandResult::kNotSettled;
       if (c.reference == ReferenceKind::kHover) return CommandResult::kAccepted;  // already holding it
       ReferenceParams params = shapes_;
       params.kind = c.reference;
@@ -288,7 +309,7 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       switch (mode_) {
         case FlightMode::kTakeoff:
         case FlightMode::kTrajectory:
-          start_land(last_reference_.position_m, last_reference_.yaw_rad);
+          start_land(begin_brake(now), last_reference_.yaw_rad);
           break;
         case FlightMode::kHover:
         case FlightMode::kFailsafeHold:
@@ -308,6 +329,7 @@ FlightModeOutput<T> FlightModeMachine<T>::output(const FlightModeInputs<T>& in) 
   FlightModeOutput<T> out;
   out.mode = mode_;
   const T elapsed_s = seconds_since(mode_since_us_, in.now_us);
+  if (braking_ && !(seconds_since(brake_since_us_, in.now_us) < brake_.duration_s())) braking_ = false;  // stopped
   switch (mode_) {
     case FlightMode::kDisarmed:
       out.drive = RotorDrive::kStopped;
@@ -326,10 +348,11 @@ FlightModeOutput<T> FlightModeMachine<T>::output(const FlightModeInputs<T>& in) 
       out.drive = RotorDrive::kClosedLoop;
       out.reference.position_m = hover_point_m_;
       out.reference.yaw_rad = hover_yaw_rad_;
+      out.reference = with_brake(out.reference, in.now_us);
       break;
     case FlightMode::kLand:
       out.drive = RotorDrive::kClosedLoop;
-      out.reference = land_reference(elapsed_s);
+      out.reference = with_brake(land_reference(elapsed_s), in.now_us);
       break;
     case FlightMode::kFailsafeDescent:
       out.drive = RotorDrive::kOpenLoop;

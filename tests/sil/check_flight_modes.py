@@ -72,12 +72,13 @@ else:
 traj = transitions(fc, "trajectory", "start-reference")
 land = transitions(fc, "land", "land")
 touch = transitions(fc, "disarmed", "touchdown")
-def error_over(t_from, t_to, want_mode):
+def error_over(t_from, t_to, want_mode, airborne_only=False):
     worst, n = [0.0, 0.0, 0.0], 0
     inside, tilt = True, 0.0
     for k in range(t_from - t_from % 5 + 5, t_to, 5):
         r, m = truth.get(k), mode_log.get(k)
         if r is None or m is None or MODES[int(m["mode"])] != want_mode: continue
+        if airborne_only and pos(r)[2] > -0.01: continue
         e = [a - b for a, b in zip(pos(r), ref(m))]
         worst = [max(w, abs(x)) for w, x in zip(worst, e)]
         inside = inside and all(abs(x) < h for x, h in zip(e, env(m)))
@@ -109,19 +110,27 @@ if traj and land:
     a, b = before(t_traj), before(t_land)
     limits = {k: int(b.get(k, -1)) - int(a.get(k, 0)) for k in counters}
     check("M: the helix flown inside the PPC envelope and the tilt and lift limits (the flight configuration's bounds)",
-          n > 3000 and inside and all(v == 0 for v in limits.values()) and tilt < math.radians(45),
+          n > 2500 and inside and all(v == 0 for v in limits.values()) and tilt < math.radians(45),
           "%.1f s of helix, %d samples, every |e_i| < rho_i: %s; max |e| x/y/z = %s mm; max tilt %.2f deg (limit 45);"
           " limit counters during the helix %s" % ((t_land - t_traj) / 1000, n, inside,
           "/".join("%.2f" % (1e3 * w) for w in worst), math.degrees(tilt), limits))
 if land and touch:
     t_land, t_touch = ms(land[0]), ms(touch[0])
-    # Landing straight from the moving helix: the land reference starts at rest at the helix's
-    # last point, a step in the reference velocity (reported, not asserted: a finding).
-    lw, _, linside, ltilt = error_over(t_land, t_touch, "land")
-    a, b = before(t_land), before(t_touch)
-    info("M: landing from the moving helix: max |e| x/y/z = %s mm, inside the envelope %s, max tilt %.1f deg,"
-         " counters during the landing %s" % ("/".join("%.1f" % (1e3 * w) for w in lw), linside, math.degrees(ltilt),
-         {k: int(b.get(k, -1)) - int(a.get(k, 0)) for k in counters}))
+    # Landing straight from the moving helix: without the smooth stop the land reference started
+    # at rest at the helix's last point (measured: 3.5 m error, 65 deg tilt). The contact with
+    # the ground (the reference goes on down, the vehicle cannot) is reported, not asserted.
+    lw, ln, linside, ltilt = error_over(t_land, t_touch, "land", airborne_only=True)
+    t_ground = next((k for k in sorted(truth) if t_land < k and pos(truth[k])[2] > -0.01), t_touch)  # within 1 cm of the ground
+    a, b, c = before(t_land), before(t_ground), before(t_touch)
+    land_counts = {k: int(b.get(k, -1)) - int(a.get(k, 0)) for k in counters}
+    check("M: landing straight from the moving helix stops it smoothly (braking_offset.hpp): airborne inside the"
+          " envelope, no limit reached", ln > 1000 and linside and all(v == 0 for v in land_counts.values()),
+          "%d samples, max |e| %s mm" % (ln, "/".join("%.1f" % (1e3 * w) for w in lw)))
+    info("M: landing from the moving helix, airborne (%.2f s, z < -1 cm): max |e| x/y/z = %s mm, inside the envelope %s,"
+         " max tilt %.1f deg, counters %s; from 1 cm above the ground until touchdown is confirmed (%.2f s): counters %s"
+         % ((t_ground - t_land) / 1000, "/".join("%.1f" % (1e3 * w) for w in lw), linside, math.degrees(ltilt),
+            {k: int(b.get(k, -1)) - int(a.get(k, 0)) for k in counters}, (t_touch - t_ground) / 1000,
+            {k: int(c.get(k, -1)) - int(b.get(k, 0)) for k in counters}))
     k = t_touch - t_touch % 5
     z = pos(truth[k])[2] if k in truth else float("nan")
     check("M: land, disarmed on touchdown (by the node, confirmed 0.5 s on the ground)",

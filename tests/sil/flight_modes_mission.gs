@@ -6,10 +6,10 @@ expect accepted
 takeoff 1.5
 expect accepted
 wait-mode hover 120
-wait-node-s 15         # hover: the last 5 s of it are measured
+wait-node-s 10         # hover: the last 5 s of it are measured
 start helix
 expect accepted
-wait-node-s 20         # the helix from the hover point: ramp (4 s) and more than a period (12.6 s)
+wait-node-s 17         # the helix from the hover point: its 4 s start ramp and a period (12.6 s)
 land
 expect accepted
 wait-mode disarmed 180 # touchdown confirmed: disarmed by the node

@@ -44,6 +44,7 @@ gtest_discover_tests(estimation_tests)
 add_executable(flight_mode_tests
   flight_mode_admission_test.cpp
   flight_mode_arming_test.cpp
+  flight_mode_brake_test.cpp
   flight_mode_command_bus_test.cpp
   flight_mode_failsafe_test.cpp
   flight_mode_transition_test.cpp

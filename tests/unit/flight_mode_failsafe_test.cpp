@@ -191,6 +191,9 @@ TYPED_TEST(FlightModeFailsafe, LostLinkInATrajectoryHoldsWhereTheReferenceIs) {
   h.run_for(5.0);
   h.link_alive = false;
   ASSERT_TRUE(h.run_until_mode(FlightMode::kFailsafeHold, 2.0));
+  // The moving reference first stops smoothly (flight_mode_brake_test.cpp), then holds.
+  h.run_for(6.0);
+  ASSERT_EQ(h.machine.mode(), FlightMode::kFailsafeHold);
   const Vec3<T> held = h.last.reference.position_m;
   EXPECT_EQ(held, h.machine.hover_point_m());
   EXPECT_EQ(h.last.reference.velocity_m_s.norm(), T(0));
