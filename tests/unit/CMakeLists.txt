@@ -48,6 +48,7 @@ add_executable(flight_mode_tests
   flight_mode_command_bus_test.cpp
   flight_mode_failsafe_test.cpp
   flight_mode_transition_test.cpp
+  flight_status_code_test.cpp
   reference_long_flight_test.cpp
 )
 target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
