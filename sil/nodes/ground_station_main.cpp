@@ -25,6 +25,7 @@
 #include "firmware/app/flight_command_from_bus.hpp"
 #include "firmware/app/flight_status_code.hpp"
 #include "firmware/protocol/flight_command.hpp"
+#include "firmware/protocol/get_node_info.hpp"
 #include "firmware/protocol/node_status.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "hal/linux/command_line.hpp"
@@ -55,7 +56,7 @@ void usage() {
             "                      (--script FILE | --run \"step; step; ...\")\n"
             "steps: arm | disarm | kill | hold | land | takeoff H | goto X Y Z | start REFERENCE\n"
             "       | expect RESULT | wait-mode MODE [TIMEOUT_S] | wait-node-s S | sleep S\n"
-            "       | heartbeat on|off | shell COMMAND");
+            "       | heartbeat on|off | shell COMMAND | info");
 }
 
 struct Event {
@@ -68,12 +69,13 @@ class GroundStation {
   explicit GroundStation(const Options& o) : options_(o) {}
 
   int run(const std::vector<Step>& steps) {
-    const fc::protocol::AcceptanceFilter filter =
-        fc::protocol::node_status_filter(static_cast<std::uint8_t>(options_.node_id));
+    const fc::protocol::AcceptanceFilter filters[2] = {
+        fc::protocol::node_status_filter(static_cast<std::uint8_t>(options_.node_id)),
+        fc::protocol::service_filter(fc::protocol::kGetNodeInfoServiceId, false, fc::protocol::kGroundStationNodeId)};
     fc::hal::linux_host::SocketCanOptions so;
     so.interface_name = options_.interface_name.c_str();
-    so.filters = &filter;
-    so.filter_count = 1;
+    so.filters = filters;
+    so.filter_count = 2;
     if (!bus_.open(so)) {
       std::fprintf(stderr, "ground_station: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
                    std::strerror(errno));
@@ -121,6 +123,13 @@ class GroundStation {
     const std::size_t n = bus_.receive_batch_wait(frames.data(), ts.data(), frames.size(), timeout_us);
     bool got = false;
     for (std::size_t i = 0; i < n; ++i) {
+      if (((frames[i].id >> 7) & 1U) != 0U) {  // a service frame: our GetNodeInfo's response
+        if ((frames[i].id & 0x7FU) == options_.node_id &&
+            info_reader_.accept(frames[i]) == fc::protocol::GetNodeInfoResponseReader::Result::kDone) {
+          info_done_ = true;
+        }
+        continue;
+      }
       fc::protocol::NodeStatusMessage m;
       FlightStatusCode code;
       if (!fc::protocol::decode_node_status(frames[i], static_cast<std::uint8_t>(options_.node_id), m) ||
@@ -212,6 +221,33 @@ class GroundStation {
       case StepKind::kHeartbeat:
         heartbeat_on_ = s.on;
         return true;
+      case StepKind::kInfo: {
+        info_done_ = false;
+        if (!bus_.try_send(fc::protocol::encode_get_node_info_request(static_cast<std::uint8_t>(options_.node_id),
+                                                                      info_tid_, fc::protocol::kGroundStationNodeId))) {
+          ++send_failures_;
+        }
+        info_tid_ = fc::protocol::next_transfer_id(info_tid_);
+        const std::uint64_t deadline = clock_.now_us() + kAnswerTimeoutUs;
+        while (!info_done_ && clock_.now_us() < deadline) poll(20'000);
+        if (!info_done_) {
+          std::printf("ground_station: info -> no GetNodeInfo response within 5 s\n");
+          event("\"event\": \"no-node-info\"");
+          return false;
+        }
+        const fc::protocol::NodeInfo ni = info_reader_.info();
+        char uid[33] = {};
+        for (std::size_t i = 0; i < 16; ++i) std::snprintf(uid + 2 * i, 3, "%02x", ni.unique_id[i]);
+        const std::string name(ni.name.data(), ni.name_length);
+        char vcs[16] = "none";
+        if (ni.has_vcs_commit) std::snprintf(vcs, sizeof vcs, "%08x", ni.vcs_commit);
+        std::printf("ground_station: node %ld: name %s, software %u.%u, commit %s, unique id %s, uptime %u s\n",
+                    options_.node_id, name.c_str(), ni.software_major, ni.software_minor, vcs, uid, ni.status.uptime_s);
+        event("\"event\": \"node-info\", \"name\": \"" + name + "\", \"software\": \"" +
+              std::to_string(ni.software_major) + "." + std::to_string(ni.software_minor) + "\", \"vcs_commit\": \"" +
+              vcs + "\", \"unique_id\": \"" + uid + "\", \"uptime_s\": " + std::to_string(ni.status.uptime_s));
+        return true;
+      }
       case StepKind::kShell: {
         const int rc = std::system(s.text.c_str());
         event("\"event\": \"shell\", \"exit\": " + std::to_string(rc));
@@ -259,6 +295,9 @@ class GroundStation {
   std::uint32_t uptime_s_ = 0;
   CommandResult last_result_ = CommandResult::kNoCommand;
   std::vector<Event> events_;
+  fc::protocol::GetNodeInfoResponseReader info_reader_{};
+  bool info_done_ = false;
+  std::uint8_t info_tid_ = 0;
   std::vector<StatusSeen> statuses_;
 };
 

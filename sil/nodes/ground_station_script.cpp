@@ -76,6 +76,10 @@ bool parse_step(const std::string& line, Step& s) {
     s.on = args.size() == 1 && args[0] == "on";
     return args.size() == 1 && (args[0] == "on" || args[0] == "off");
   }
+  if (verb == "info") {
+    s.kind = StepKind::kInfo;
+    return args.empty();
+  }
   if (verb == "shell") {
     s.kind = StepKind::kShell;
     const std::size_t at = line.find("shell") + 5;

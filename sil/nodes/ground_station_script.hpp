@@ -13,6 +13,7 @@
 //   sleep S                                     S seconds of wall time
 //   heartbeat on|off                            keep the link alive (default on, 20 Hz)
 //   shell COMMAND...                            run COMMAND with /bin/sh (e.g. a fault injection)
+//   info                                        uavcan.protocol.GetNodeInfo: name, version, commit, ID
 #pragma once
 
 #include <string>
@@ -22,7 +23,7 @@
 
 namespace sil::ground {
 
-enum class StepKind { kCommand, kExpect, kWaitMode, kWaitNodeSeconds, kSleep, kHeartbeat, kShell };
+enum class StepKind { kCommand, kExpect, kWaitMode, kWaitNodeSeconds, kSleep, kHeartbeat, kShell, kInfo };
 
 struct Step {
   StepKind kind = StepKind::kCommand;

@@ -168,6 +168,10 @@ check("M: NodeStatus every second of the node's clock, carrying the mode",
       and {s[2] for s in st} >= {"disarmed", "armed", "hover", "trajectory", "land"},
       "%d NodeStatus received over %d s of uptime (%d besides the answers), modes seen %s; fc_node sent %s"
       % (len(st), span, periodic, sorted({s[2] for s in st}), fc.get("node_status", {}).get("sent")))
+ni = [e for e in gs.get("events", []) if e.get("event") == "node-info"]
+check("M: GetNodeInfo answered (name, software version, commit, unique ID)",
+      bool(ni) and ni[0]["name"] == "org.ppcfc.fc_node" and fc.get("get_node_info", {}).get("responses", 0) >= 1,
+      str(ni[0]) if ni else "no response")
 check("M: the ground tool's frames all accepted, none refused", fc.get("command_frames", {}).get("accepted", 0) > 0
       and sum(v for k, v in fc.get("command_frames", {}).items() if k != "accepted") == 0, str(fc.get("command_frames")))
 info("M: %.1f s of simulated flight, plant real-time factor %s, ground arrivals %s"

@@ -1,6 +1,7 @@
 # The mission of tests/sil/test_flight_modes.sh (ground_station script; node seconds are the
 # plant's simulated seconds in lockstep).
 wait-node-s 1          # the plant publishes: the state is fresh
+info                   # uavcan.protocol.GetNodeInfo answered
 arm
 expect accepted
 takeoff 1.5

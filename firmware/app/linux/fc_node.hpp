@@ -33,6 +33,7 @@
 #include "firmware/app/linux/state_link.hpp"
 #include "firmware/app/spsc_ring.hpp"
 #include "firmware/app/stm32f405/arming.hpp"
+#include "firmware/protocol/get_node_info.hpp"
 #include "firmware/protocol/node_status.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
@@ -99,6 +100,7 @@ class FcNode {
     }
     last_command_ = command;
     send_command(command, command_transfer_id);
+    last_tick_us_ = now_us;
     ++ticks_;
   }
 
@@ -129,6 +131,18 @@ class FcNode {
     }
   }
 
+  /// GetNodeInfo: answered between ticks (9 frames, one non-blocking batch), on the tick's clock.
+  void answer_node_info(std::uint64_t now_us) {
+    if (info_requester_ == 0) return;
+    node_info_.status = commanded_.node_status(now_us);
+    std::array<fc::protocol::CanFrame, fc::protocol::kGetNodeInfoMaxFrames> out{};
+    const std::size_t n = fc::protocol::encode_get_node_info_response(node_info_, info_requester_, info_transfer_id_,
+                                                                      fc::protocol::kFlightControllerNodeId, out.data());
+    if (bus_.send_batch(out.data(), n) == n) ++info_responses_;
+    info_requester_ = 0;
+  }
+  void init_node_info();
+
   // The rings' consumers: between ticks, never inside one.
   void drain_logs() {
     drain_controller_log(log_ring_, log_writer_, log_scratch_);
@@ -155,9 +169,15 @@ class FcNode {
     bool completed = false;
     for (std::size_t i = 0; i < n; ++i) {
       fc::protocol::CanFrame classic;
-      if (commanded() && fc::protocol::to_classic(frames_[i], classic) &&
-          commanded_.offer_frame(classic, timestamps_[i])) {
-        continue;
+      if (commanded() && fc::protocol::to_classic(frames_[i], classic)) {
+        if (commanded_.offer_frame(classic, timestamps_[i])) continue;
+        std::uint8_t requester = 0, tid = 0;
+        if (fc::protocol::is_get_node_info_request(classic, fc::protocol::kFlightControllerNodeId, requester, tid)) {
+          info_requester_ = requester;  // answered after the tick (answer_node_info)
+          info_transfer_id_ = tid;
+          ++info_requests_;
+          continue;
+        }
       }
       if (link_.accept(frames_[i], timestamps_[i])) {
         completed = true;
@@ -211,6 +231,10 @@ class FcNode {
   std::uint8_t status_tid_ = 0;
   bool status_sent_ = false;
   std::uint64_t next_status_us_ = 0, node_status_sent_ = 0, node_status_not_sent_ = 0;
+  fc::protocol::NodeInfo node_info_{};
+  std::uint8_t info_requester_ = 0, info_transfer_id_ = 0;
+  std::uint64_t info_requests_ = 0, info_responses_ = 0;
+  std::uint64_t last_tick_us_ = 0;
   std::uint64_t ticks_ = 0;
   std::uint64_t lockstep_ticks_ = 0, wait_slices_without_state_ = 0, repeated_answers_ = 0, invalid_sample_ticks_ = 0;
   std::uint64_t last_valid_sample_us_ = 0;

@@ -34,11 +34,14 @@ namespace fc::app::linux_node {
 
 template <typename T>
 int FcNode<T>::run() {
-  const fc::protocol::AcceptanceFilter filters[2] = {link_.filter(), fc::protocol::kFlightControllerCommandRxFilter};
+  const fc::protocol::AcceptanceFilter filters[3] = {
+      link_.filter(), fc::protocol::kFlightControllerCommandRxFilter,
+      fc::protocol::service_filter(fc::protocol::kGetNodeInfoServiceId, true, fc::protocol::kFlightControllerNodeId)};
   fc::hal::linux_host::SocketCanOptions so;
   so.interface_name = options_.interface_name.c_str();
   so.filters = filters;
-  so.filter_count = commanded() ? 2U : 1U;  // the paper's experiment hears only the state
+  so.filter_count = commanded() ? 3U : 1U;  // the paper's experiment hears only the state
+  init_node_info();
   so.fd_frames = link_.needs_fd_frames();
   if (!bus_.open(so)) {
     std::fprintf(stderr, "fc_node: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
@@ -81,6 +84,29 @@ int FcNode<T>::run() {
   return rc;
 }
 
+// GetNodeInfo's fields: the name, the software version and the commit it was configured
+// from (FC_VCS_COMMIT, CMake), and as the unique ID the host's /etc/machine-id (128 bits).
+template <typename T>
+void FcNode<T>::init_node_info() {
+  static constexpr char kName[] = "org.ppcfc.fc_node";
+  for (std::size_t i = 0; i + 1 < sizeof kName; ++i) node_info_.name[i] = kName[i];
+  node_info_.name_length = sizeof kName - 1;
+  node_info_.software_major = 0;
+  node_info_.software_minor = 1;
+#ifdef FC_VCS_COMMIT
+  node_info_.has_vcs_commit = true;
+  node_info_.vcs_commit = static_cast<std::uint32_t>(FC_VCS_COMMIT);
+#endif
+  std::FILE* f = std::fopen("/etc/machine-id", "r");
+  if (f == nullptr) return;
+  for (std::size_t i = 0; i < 16; ++i) {
+    unsigned byte = 0;
+    if (std::fscanf(f, "%2x", &byte) != 1) break;
+    node_info_.unique_id[i] = static_cast<std::uint8_t>(byte);
+  }
+  std::fclose(f);
+}
+
 template <typename T>
 int FcNode<T>::run_lockstep() {
   std::uint64_t last_state_wall_us = 0;
@@ -110,6 +136,7 @@ int FcNode<T>::run_lockstep() {
         ++invalid_sample_ticks_;  // a sensor fault: tick on the last good sample, which ages
       }
       tick(sample_us, last_valid_sample_us_, transfer_id);
+      answer_node_info(sample_us);
       ticked_any = true;
       ticked_sample_us = sample_us;
       ++lockstep_ticks_;
@@ -117,6 +144,7 @@ int FcNode<T>::run_lockstep() {
     }
     // No sample: frames that completed nothing (or commands), or a wait slice without frames.
     answer_without_state();
+    answer_node_info(last_tick_us_);
     ++wait_slices_without_state_;
     const std::uint64_t now = n > 0 ? timestamps_[n - 1] : clock_.now_us();
     if (last_state_wall_us != 0 && now - last_state_wall_us > kIdleExitUs) {
@@ -159,6 +187,7 @@ int FcNode<T>::run_realtime() {
     if (link_.has_state()) last_state_us = link_.latest_receive_time_us();
     if (first_state_us_ == 0 && last_state_us != 0) first_state_us_ = last_state_us;
     tick(now, link_.latest_receive_time_us(), own_transfer_id_);
+    answer_node_info(now);
     own_transfer_id_ = fc::protocol::next_transfer_id(own_transfer_id_);
     const std::uint64_t done = clock_.now_us();
     if (done > expected + kPeriodUs) ++deadline_misses_;

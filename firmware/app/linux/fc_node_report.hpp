@@ -47,6 +47,8 @@ void FcNode<T>::write_json() {
                ended_by_);
   if (commanded()) {
     commanded_.write_json(f);
+    std::fprintf(f, " \"get_node_info\": {\"requests\": %llu, \"responses\": %llu},\n",
+                 static_cast<unsigned long long>(info_requests_), static_cast<unsigned long long>(info_responses_));
     std::fprintf(f, " \"node_status\": {\"sent\": %llu, \"not_sent\": %llu, \"period_s\": 1.0},"
                  " \"lockstep_invalid_sample_ticks\": %llu,\n",
                  static_cast<unsigned long long>(node_status_sent_), static_cast<unsigned long long>(node_status_not_sent_),
