@@ -4,7 +4,9 @@
 #    unparsed (they used to reach a float-to-integer cast out of range, and "(inf)" wrote
 #    "recording_wall_s": -nan, which is not JSON); the output stays valid JSON;
 #  - fc_node, plant_node, helix_experiment: --duration beyond a day is refused (exit 2)
-#    instead of overflowing the tick count.
+#    instead of overflowing the tick count;
+#  - fc_node --flight with an unknown program, ground_station with a step it does not know or
+#    a command without its argument: refused before anything is sent (exit 2).
 # Usage: test_untrusted_inputs.sh BUILD_DIR
 set -u -o pipefail
 build=$1
@@ -35,5 +37,15 @@ for prog in firmware/app/linux/fc_node sil/nodes/plant_node sil/experiment/helix
     fail=1
   fi
 done
+refused() {  # refused NAME COMMAND...: exit status 2 wanted
+  local name=$1; shift
+  "$@" >/dev/null 2>&1
+  local rc=$?
+  if [ "$rc" -eq 2 ]; then echo "PASS $name"; else echo "FAIL $name: exit $rc (want 2)"; fail=1; fi
+}
+refused "fc_node refuses --flight bogus" "$build/firmware/app/linux/fc_node" --flight bogus --out "$work/o"
+refused "ground_station refuses a takeoff without its height" "$build/sil/nodes/ground_station" --run "arm; takeoff"
+refused "ground_station refuses an unknown step" "$build/sil/nodes/ground_station" --run "arm; frobnicate"
+refused "ground_station refuses an unknown result to expect" "$build/sil/nodes/ground_station" --run "arm; expect maybe"
 rm -rf "$work"
 exit $fail
