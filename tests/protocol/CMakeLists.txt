@@ -5,6 +5,7 @@ add_executable(protocol_tests
   bus_load_test.cpp
   dronecan_id_test.cpp
   dsdl_bits_test.cpp
+  param_service_codec_test.cpp
   raw_command_test.cpp
   transfer_crc_test.cpp
   vehicle_state_fd_test.cpp

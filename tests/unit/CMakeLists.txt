@@ -68,3 +68,15 @@ gtest_discover_tests(fixed_point_tests)
 add_executable(fuzz_findings_tests fuzz_findings_test.cpp)
 target_link_libraries(fuzz_findings_tests PRIVATE fc_core sil_candump sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(fuzz_findings_tests)
+
+# --- Parameters (issue 9): the registry over the flight configuration, the DroneCAN
+# parameter services, and the two-copy flash store against a model of the STM32F4's flash
+# interface from RM0090 (docs/parameters.md).
+add_executable(parameter_tests
+  parameter_registry_test.cpp
+  parameter_service_test.cpp
+  parameter_store_test.cpp
+)
+target_link_libraries(parameter_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+target_include_directories(parameter_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(parameter_tests)
