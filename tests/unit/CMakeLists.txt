@@ -80,3 +80,13 @@ add_executable(parameter_tests
 target_link_libraries(parameter_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 target_include_directories(parameter_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(parameter_tests)
+# docs/parameters.md holds the table this program generates from the registry, verbatim.
+add_executable(parameter_table_markdown parameter_table_markdown_main.cpp)
+target_link_libraries(parameter_table_markdown PRIVATE fc_interfaces fc_warnings)
+target_include_directories(parameter_table_markdown PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME parameter_table_doc
+         COMMAND parameter_table_markdown --check ${PROJECT_SOURCE_DIR}/docs/parameters.md)
+add_executable(parameter_no_heap_test parameter_no_heap_test.cpp)
+target_link_libraries(parameter_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
+target_include_directories(parameter_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(parameter_no_heap_test)

@@ -7,7 +7,8 @@
 // that keeps it locked until reset (3.5.1); FLASH_CR ignores writes while locked; sector erase
 // by SER + SNB + STRT sets the sector to all ones (3.5.3); a 32-bit write into flash with
 // PG set and PSIZE = x32 programs the word, clearing bits only (3.5.4: writing '1' needs an
-// erase); PG not set -> PGSERR, PSIZE not x32 -> PGPERR, unaligned -> PGAERR, write not
+// erase); PG not set -> PGSERR, PSIZE not x32 -> PGPERR, unaligned -> PGAERR (stricter: the chip only
+// flags a write crossing a 128-bit row), write not
 // performed (3.5.4 "Programming errors", 3.9.4); BSY set for a number of FLASH_SR polls
 // while an operation runs; EOP only with EOPIE; error flags cleared by writing 1.
 //

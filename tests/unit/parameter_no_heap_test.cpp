@@ -1,0 +1,97 @@
+// No heap in the parameter path: the service answering GetSet (get, set), GetNodeInfo and
+// ExecuteOpcode save over the flash store, the store's load, and the registry applied to
+// the flight configuration, with every global allocation function hooked and counted only
+// around those calls (the test's flash model allocates its memory before).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+#include "firmware/app/parameter_service.hpp"
+#include "firmware/parameters/apply_parameters.hpp"
+#include "tests/unit/stm32f4_flash_model.hpp"
+
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
+extern "C" void* __libc_realloc(void* p, std::size_t size);
+
+namespace {
+bool g_counting = false;
+std::size_t g_allocations = 0;
+void note() {
+  if (g_counting) ++g_allocations;
+}
+}  // namespace
+
+extern "C" void* malloc(std::size_t size) {
+  note();
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t n, std::size_t size) {
+  note();
+  return __libc_calloc(n, size);
+}
+extern "C" void* realloc(void* p, std::size_t size) {
+  note();
+  return __libc_realloc(p, size);
+}
+void* operator new(std::size_t size) {
+  note();
+  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace fc::protocol;
+
+TEST(ParameterNoHeap, ServiceStoreAndApplyAllocateNothing) {
+  flash_model::Stm32f4FlashModel flash;  // allocates its 1 MB here, before counting
+  fc::params::ParameterRegistry registry;
+  fc::params::ParameterStore<flash_model::Stm32f4FlashModel> store(flash, {10, 11, 1000});
+  fc::app::FlashParameterStorage<flash_model::Stm32f4FlashModel> storage(store);
+  fc::app::ParameterService service(kFlightControllerNodeId, registry, storage);
+  fc::app::ResponseFrames out{};
+  std::array<CanFrame, 40> frames{};
+
+  g_counting = true;
+  store.load(registry);
+  GetSetRequest set;
+  set.name = ParamName::of("fm.link_hold_s");
+  set.value.tag = ParamValueTag::kReal;
+  set.value.real = 20.0F;
+  std::uint8_t buf[kGetSetRequestMaxBytes]{};
+  std::size_t n = encode_getset_request(set, buf, sizeof buf);
+  const std::uint32_t getset_id =
+      make_service_id(ServiceId{30, kParamGetSetServiceId, true, kFlightControllerNodeId, kGroundStationNodeId});
+  std::size_t count = encode_transfer(getset_id, kParamGetSetSignature, buf, n, 0, frames);
+  std::size_t answered = 0;
+  for (std::size_t i = 0; i < count; ++i) answered += service.handle(frames[i], 0, out);
+  std::uint8_t op[kExecuteOpcodeBytes]{};
+  encode_execute_opcode_request(ExecuteOpcodeRequest{kOpcodeSave, 0}, op, sizeof op);
+  count = encode_transfer(
+      make_service_id(ServiceId{30, kParamExecuteOpcodeServiceId, true, kFlightControllerNodeId, kGroundStationNodeId}),
+      kParamExecuteOpcodeSignature, op, sizeof op, 1, frames);
+  answered += service.handle(frames[0], 0, out);
+  count = encode_transfer(
+      make_service_id(ServiceId{30, kGetNodeInfoServiceId, true, kFlightControllerNodeId, kGroundStationNodeId}),
+      kGetNodeInfoSignature, nullptr, 0, 2, frames);
+  answered += service.handle(frames[0], 0, out);
+  store.load(registry);
+  const auto p = fc::params::apply_parameters<float>(registry);
+  g_counting = false;
+
+  EXPECT_EQ(g_allocations, 0U);
+  EXPECT_GT(answered, 3U);
+  EXPECT_EQ(service.counters().saves, 1U);
+  EXPECT_EQ(p.modes.link_hold_s, 20.0F);
+}
+
+}  // namespace
