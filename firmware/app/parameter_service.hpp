@@ -225,14 +225,14 @@ class ParameterService {
     return m;
   }
 
-  static protocol::NumericValueMessage to_numeric(params::ParameterType type, double x) {
+  static protocol::NumericValueMessage to_numeric(params::ParameterType type, float x) {
     protocol::NumericValueMessage m;
     if (type == params::ParameterType::kInteger) {
       m.tag = protocol::NumericValueTag::kInteger;
-      m.integer = static_cast<std::int64_t>(x);
+      m.integer = static_cast<std::int32_t>(x);  // whole and within int32 (static_assert on the table)
     } else if (type == params::ParameterType::kReal) {
       m.tag = protocol::NumericValueTag::kReal;
-      m.real = static_cast<float>(x);
+      m.real = x;
     }
     return m;  // boolean: empty (no range to show)
   }

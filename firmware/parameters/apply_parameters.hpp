@@ -28,12 +28,12 @@ template <typename T>
 FlightParameters<T> apply_parameters(const ParameterRegistry& r) {
   using Id = ParameterId;
   const auto v = [&r](Id id) { return T(r.number(id)); };
-  const auto flag = [&r](Id id) { return r.number(id) != 0.0; };
+  const auto flag = [&r](Id id) { return r.get(id).integer != 0; };
   FlightParameters<T> out{FlightControllerConfig<T>::flight(), app::FlightModeConfig<T>{}, false};
   FlightControllerConfig<T>& c = out.controller;
   app::FlightModeConfig<T>& m = out.modes;
 
-  const double law = r.number(Id::kControllerLaw);
+  const std::int32_t law = r.get(Id::kControllerLaw).integer;
   const bool law_valid = law >= 0 && law <= 3;
   c.position_law = law_valid ? kAllPositionLaws[static_cast<std::size_t>(law)] : PositionLawKind::kPpcNdicHdo;
   c.position_k_p_1_s2 = Vec3<T>(v(Id::kPositionKpX), v(Id::kPositionKpY), v(Id::kPositionKpZ));
@@ -67,7 +67,7 @@ FlightParameters<T> apply_parameters(const ParameterRegistry& r) {
   c.observer_max_step_s = v(Id::kObserverMaxStep);
   c.max_velocity_jump_m_s = v(Id::kGateMaxVelocityJump);
   c.max_position_jump_m = v(Id::kGateMaxPositionJump);
-  c.gate_accept_after = static_cast<int>(r.number(Id::kGateAcceptAfter));
+  c.gate_accept_after = r.get(Id::kGateAcceptAfter).integer;
   c.average_velocity_over_position_period = flag(Id::kAverageVelocity);
   c.bndic_differentiator_time_constant_s = v(Id::kBndicDifferentiatorTimeConstant);
   c.vehicle.mass_kg = v(Id::kVehicleMass);

@@ -71,8 +71,8 @@ class ParameterRegistry {
     return from_word(kParameterTable[index].type, words_[index]);
   }
   ParameterValue get(ParameterId id) const { return get(static_cast<std::size_t>(id)); }
-  /// The value as a number (real, integer or 0/1).
-  double number(ParameterId id) const { return get(id).as_number(); }
+  /// The value as a float (real, integer or 0/1).
+  float number(ParameterId id) const { return get(id).as_number(); }
 
   static ParameterValue default_value(std::size_t index) {
     if (index >= kParameterCount) return ParameterValue{};
@@ -123,11 +123,11 @@ class ParameterRegistry {
 
   const RegistryCounters& counters() const { return counters_; }
 
-  static ParameterValue from_number(ParameterType type, double v) {
+  static ParameterValue from_number(ParameterType type, float v) {
     switch (type) {
-      case ParameterType::kReal: return ParameterValue::of_real(static_cast<float>(v));
+      case ParameterType::kReal: return ParameterValue::of_real(v);
       case ParameterType::kInteger: return ParameterValue::of_integer(static_cast<std::int32_t>(v));
-      case ParameterType::kBoolean: return ParameterValue::of_boolean(v != 0.0);
+      case ParameterType::kBoolean: return ParameterValue::of_boolean(v != 0.0F);
     }
     return ParameterValue{};
   }
@@ -144,14 +144,10 @@ class ParameterRegistry {
   }
 
   static bool in_range(const ParameterDescriptor& d, const ParameterValue& v) {
-    // NaN fails both comparisons; +-inf fails one: neither is ever stored. A real is
-    // compared in float32, the precision it is stored and sent in (0.01 as a float is
-    // 0.00999999977, below 0.01 as a double: the default itself must pass).
-    if (v.type == ParameterType::kReal) {
-      return v.real >= static_cast<float>(d.min_value) && v.real <= static_cast<float>(d.max_value);
-    }
-    const double x = v.as_number();
-    return x >= d.min_value && x <= d.max_value;
+    // NaN fails both comparisons; +-inf fails one: neither is ever stored. Integers are
+    // compared as integers (the table's integer bounds are whole: static_assert).
+    if (v.type == ParameterType::kReal) return v.real >= d.min_value && v.real <= d.max_value;
+    return v.integer >= static_cast<std::int32_t>(d.min_value) && v.integer <= static_cast<std::int32_t>(d.max_value);
   }
 
   static std::uint32_t to_word(const ParameterValue& v) {

@@ -34,20 +34,22 @@ struct ParameterValue {
   static constexpr ParameterValue of_boolean(bool v) {
     return ParameterValue{ParameterType::kBoolean, v ? 1 : 0, 0.0F};
   }
-  /// The value as a number, whatever its type (for ranges and for applying it).
-  constexpr double as_number() const { return type == ParameterType::kReal ? double(real) : double(integer); }
+  /// The value as a float, whatever its type (for applying it; exact for every integer
+  /// parameter's range, |x| < 2^24). Float, not double: the flight image has no double code.
+  constexpr float as_number() const { return type == ParameterType::kReal ? real : static_cast<float>(integer); }
 };
 
-/// One row of the parameter table. min/max bound every type (a boolean is 0..1). The
-/// range is what the code stays defined for (no division by zero, no negative time), not
-/// what flies well; the defaults are the flight configuration's.
+/// One row of the parameter table. min/max bound every type (a boolean is 0..1, an integer
+/// parameter's bounds are whole numbers). The range is what the code stays defined for (no
+/// division by zero, no negative time), not what flies well; the defaults are the flight
+/// configuration's. float32: the precision a real parameter is stored and sent in.
 struct ParameterDescriptor {
   std::string_view name;  ///< <= 92 bytes (uavcan.protocol.param.GetSet name)
   ParameterType type;
   std::string_view units;  ///< SI, "1" for a ratio, "" for a switch or a count
-  double default_value;
-  double min_value;
-  double max_value;
+  float default_value;
+  float min_value;
+  float max_value;
   std::string_view description;
 };
 

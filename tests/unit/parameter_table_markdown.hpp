@@ -10,9 +10,9 @@
 
 namespace params_doc {
 
-inline std::string number(double v) {
+inline std::string number(float v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+  std::snprintf(buf, sizeof buf, "%.6g", static_cast<double>(v));
   return buf;
 }
 
@@ -23,7 +23,7 @@ inline std::string parameter_table_markdown() {
     const bool boolean = d.type == fc::params::ParameterType::kBoolean;
     s += "| " + std::to_string(i) + " | `" + std::string(d.name) + "` | " +
          std::string(fc::params::parameter_type_name(d.type)) + " | " + (d.units.empty() ? "" : std::string(d.units)) +
-         " | " + (boolean ? (d.default_value != 0 ? "true" : "false") : number(d.default_value)) + " | " +
+         " | " + (boolean ? (d.default_value != 0.0F ? "true" : "false") : number(d.default_value)) + " | " +
          (boolean ? "" : number(d.min_value)) + " | " + (boolean ? "" : number(d.max_value)) + " | " +
          std::string(d.description) + " |\n";
   }
