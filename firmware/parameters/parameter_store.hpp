@@ -19,28 +19,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/parameters/parameter_record.hpp"
 #include "firmware/parameters/parameter_registry.hpp"
 #include "firmware/parameters/stm32f4_flash.hpp"
 
 namespace fc::params {
-
-inline constexpr std::uint32_t kRecordMagic = 0x46435050U;  // "PPCF" little-endian
-inline constexpr std::uint32_t kRecordFormatVersion = 1;
-inline constexpr std::uint32_t kCommitMarker = 0x3C5AA5C3U;  // both bit values in every byte
-inline constexpr std::size_t kRecordHeaderWords = 5;
-inline constexpr std::size_t kRecordWords = kRecordHeaderWords + kParameterCount + 2;
-
-/// Why a copy is not valid (or kValid).
-enum class CopyStatus : std::uint8_t {
-  kValid,
-  kBlank,         ///< the first word is erased: never written, or an erase not yet followed by a write
-  kBadMagic,
-  kBadVersion,
-  kIncompatible,  ///< another parameter count or table signature: written by another firmware
-  kBadCrc,        ///< a value or header bit changed after the CRC was computed, or a write cut short
-  kNoCommit,      ///< everything else fine but no commit marker: the save was interrupted
-};
-inline constexpr std::size_t kCopyStatusCount = 7;
 
 enum class LoadResult : std::uint8_t {
   kNewestCopy,      ///< both valid: the one with the higher sequence
@@ -69,23 +52,6 @@ struct StoreCounters {
   std::uint32_t save_failures = 0;
   std::uint32_t erases = 0;
   std::uint32_t erase_failures = 0;
-};
-
-/// CRC-32 (IEEE 802.3, reflected, poly 0xEDB88320, init and final XOR all ones) of words as
-/// little-endian bytes. Check value: "123456789" -> 0xCBF43926 (tested).
-class Crc32 {
- public:
-  constexpr void add(std::uint8_t byte) {
-    crc_ ^= byte;
-    for (int bit = 0; bit < 8; ++bit) crc_ = (crc_ & 1U) != 0U ? (crc_ >> 1U) ^ 0xEDB88320U : crc_ >> 1U;
-  }
-  constexpr void add_word(std::uint32_t w) {
-    for (unsigned shift = 0; shift < 32U; shift += 8U) add(static_cast<std::uint8_t>(w >> shift));
-  }
-  constexpr std::uint32_t value() const { return ~crc_; }
-
- private:
-  std::uint32_t crc_ = 0xFFFFFFFFU;
 };
 
 template <typename Bus>
@@ -172,19 +138,9 @@ class ParameterStore {
   }
 
   CopyStatus read_copy(std::size_t sector, ParameterRegistry::Words& words, std::uint32_t& sequence) {
-    const auto w = [&](std::size_t i) { return driver_.read_word(address(sector, i)); };
-    const std::uint32_t magic = w(0);
-    if (magic == 0xFFFFFFFFU) return CopyStatus::kBlank;
-    if (magic != kRecordMagic) return CopyStatus::kBadMagic;
-    if (w(1) != kRecordFormatVersion) return CopyStatus::kBadVersion;
-    if (w(3) != kParameterCount || w(4) != parameter_table_signature()) return CopyStatus::kIncompatible;
-    Crc32 crc;
-    for (std::size_t i = 0; i < kRecordHeaderWords + kParameterCount; ++i) crc.add_word(w(i));
-    if (crc.value() != w(kRecordHeaderWords + kParameterCount)) return CopyStatus::kBadCrc;
-    if (w(kRecordHeaderWords + kParameterCount + 1U) != kCommitMarker) return CopyStatus::kNoCommit;
-    sequence = w(2);
-    for (std::size_t i = 0; i < kParameterCount; ++i) words[i] = w(kRecordHeaderWords + i);
-    return CopyStatus::kValid;
+    Record record{};
+    for (std::size_t i = 0; i < kRecordWords; ++i) record[i] = driver_.read_word(address(sector, i));
+    return check_record(record, words, sequence);
   }
 
   SaveResult write_copy(std::size_t sector, const ParameterRegistry::Words& values, std::uint32_t sequence) {
@@ -205,22 +161,11 @@ class ParameterStore {
     for (std::size_t i = 0; i < kRecordWords; ++i) {
       if (driver_.read_word(address(sector, i)) != 0xFFFFFFFFU) return SaveResult::kNotBlank;
     }
-    std::array<std::uint32_t, kRecordHeaderWords + kParameterCount + 1U> body{};
-    body[0] = kRecordMagic;
-    body[1] = kRecordFormatVersion;
-    body[2] = sequence;
-    body[3] = kParameterCount;
-    body[4] = parameter_table_signature();
-    for (std::size_t i = 0; i < kParameterCount; ++i) body[kRecordHeaderWords + i] = values[i];
-    Crc32 crc;
-    for (std::size_t i = 0; i < kRecordHeaderWords + kParameterCount; ++i) crc.add_word(body[i]);
-    body[kRecordHeaderWords + kParameterCount] = crc.value();
-    // program_word reads every word back: the marker follows only a verified body.
-    for (std::size_t i = 0; i < body.size(); ++i) {
-      if (driver_.program_word(address(sector, i), body[i]) != FlashStatus::kOk) return SaveResult::kProgramFailed;
-    }
-    if (driver_.program_word(address(sector, body.size()), kCommitMarker) != FlashStatus::kOk) {
-      return SaveResult::kProgramFailed;
+    const Record record = make_record(values, sequence);
+    // program_word reads every word back: the commit marker (the last word) follows only a
+    // verified body.
+    for (std::size_t i = 0; i < kRecordWords; ++i) {
+      if (driver_.program_word(address(sector, i), record[i]) != FlashStatus::kOk) return SaveResult::kProgramFailed;
     }
     return SaveResult::kOk;
   }

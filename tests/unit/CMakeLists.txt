@@ -73,6 +73,7 @@ gtest_discover_tests(fuzz_findings_tests)
 # parameter services, and the two-copy flash store against a model of the STM32F4's flash
 # interface from RM0090 (docs/parameters.md).
 add_executable(parameter_tests
+  parameter_file_storage_test.cpp
   parameter_registry_test.cpp
   parameter_service_test.cpp
   parameter_store_test.cpp
