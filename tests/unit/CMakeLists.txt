@@ -87,7 +87,10 @@ target_link_libraries(parameter_table_markdown PRIVATE fc_interfaces fc_warnings
 target_include_directories(parameter_table_markdown PRIVATE ${PROJECT_SOURCE_DIR})
 add_test(NAME parameter_table_doc
          COMMAND parameter_table_markdown --check ${PROJECT_SOURCE_DIR}/docs/parameters.md)
-add_executable(parameter_no_heap_test parameter_no_heap_test.cpp)
-target_link_libraries(parameter_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
-target_include_directories(parameter_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
-gtest_discover_tests(parameter_no_heap_test)
+# It replaces the global allocation functions: not in the AddressSanitizer build (as no_heap_test).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  add_executable(parameter_no_heap_test parameter_no_heap_test.cpp)
+  target_link_libraries(parameter_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
+  target_include_directories(parameter_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(parameter_no_heap_test)
+endif()
