@@ -9,16 +9,21 @@
 // Service frame ID (DroneCAN 4.1): priority 28..24, service type 23..16, request 15,
 // destination 14..8, service-not-message 7 (= 1), source 6..0. Multi-frame: the transfer CRC
 // (transfer_crc.hpp, over the signature then the payload) little-endian first, then 7 data
-// bytes per frame with the tail byte's toggle alternating. Header-only, no heap.
+// bytes per frame with the tail byte's toggle alternating (service_transfer.hpp's encoder).
+// One payload encoder (get_node_info_payload) for both who answer: fc_node (frames from
+// encode_get_node_info_response) and ParameterService (its own service transfer, the
+// request's priority). Header-only, no heap.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "firmware/protocol/can_frame.hpp"
 #include "firmware/protocol/dronecan_id.hpp"
 #include "firmware/protocol/node_status.hpp"
+#include "firmware/protocol/service_transfer.hpp"
 #include "firmware/protocol/tail_byte.hpp"
 #include "firmware/protocol/transfer_crc.hpp"
 
@@ -29,7 +34,9 @@ inline constexpr std::uint64_t kGetNodeInfoSignature = 0xEE468A8121C46A9EULL;
 inline constexpr std::uint8_t kGetNodeInfoPriority = 30;  // a monitor's query: lowest but one
 inline constexpr std::size_t kNodeNameMaxLength = 80;
 inline constexpr std::size_t kGetNodeInfoMaxPayload = 7 + 15 + 19 + kNodeNameMaxLength;
-inline constexpr std::size_t kGetNodeInfoMaxFrames = (2 + kGetNodeInfoMaxPayload + 6) / 7;
+/// What the payload encoder produces at most: no certificate, an 80-byte name (121 bytes).
+inline constexpr std::size_t kGetNodeInfoResponseMaxBytes = kGetNodeInfoMaxPayload;
+inline constexpr std::size_t kGetNodeInfoMaxFrames = transfer_frame_count(kGetNodeInfoMaxPayload);
 
 struct NodeInfo {
   NodeStatusMessage status{};
@@ -42,11 +49,15 @@ struct NodeInfo {
   std::size_t name_length = 0;
 };
 
+/// The name (truncated beyond 80 bytes).
+constexpr void set_node_name(NodeInfo& info, std::string_view name) {
+  info.name_length = name.size() < kNodeNameMaxLength ? name.size() : kNodeNameMaxLength;
+  for (std::size_t i = 0; i < info.name_length; ++i) info.name[i] = name[i];
+}
+
 constexpr std::uint32_t make_service_id(std::uint8_t priority, std::uint8_t service_type, bool request,
                                         std::uint8_t destination, std::uint8_t source) {
-  return ((static_cast<std::uint32_t>(priority) & 0x1FU) << 24) | (static_cast<std::uint32_t>(service_type) << 16) |
-         ((request ? 1U : 0U) << 15) | ((static_cast<std::uint32_t>(destination) & 0x7FU) << 8) | (1U << 7) |
-         (static_cast<std::uint32_t>(source) & 0x7FU);
+  return make_service_id(ServiceId{priority, service_type, request, destination, source});
 }
 
 /// Service frames of one type to (request) or from (response) one node, any priority.
@@ -77,7 +88,7 @@ constexpr bool is_get_node_info_request(const CanFrame& f, std::uint8_t own_node
   return requester != 0;
 }
 
-/// The response payload's bytes; returns its length.
+/// The response payload's bytes (out holds kGetNodeInfoMaxPayload); returns its length.
 constexpr std::size_t get_node_info_payload(const NodeInfo& info, std::uint8_t* out) {
   const CanFrame status = encode_node_status(info.status, 0, 1);
   std::size_t n = 0;
@@ -96,30 +107,23 @@ constexpr std::size_t get_node_info_payload(const NodeInfo& info, std::uint8_t* 
   return n;
 }
 
+/// The payload into a buffer of `capacity` bytes; returns its length, 0 when it does not fit.
+constexpr std::size_t encode_get_node_info_response(const NodeInfo& info, std::uint8_t* out, std::size_t capacity) {
+  const std::size_t name_length = info.name_length < kNodeNameMaxLength ? info.name_length : kNodeNameMaxLength;
+  if (capacity < kGetNodeInfoMaxPayload - kNodeNameMaxLength + name_length) return 0;
+  return get_node_info_payload(info, out);
+}
+
 /// The response's frames (at most kGetNodeInfoMaxFrames); returns how many.
 constexpr std::size_t encode_get_node_info_response(const NodeInfo& info, std::uint8_t destination,
                                                     std::uint8_t transfer_id, std::uint8_t source, CanFrame* frames) {
-  std::array<std::uint8_t, 2 + kGetNodeInfoMaxPayload> stream{};
-  const std::size_t payload = get_node_info_payload(info, stream.data() + 2);
-  TransferCrc crc;
-  crc.add_signature(kGetNodeInfoSignature);
-  crc.add(stream.data() + 2, payload);
-  stream[0] = static_cast<std::uint8_t>(crc.value() & 0xFFU);
-  stream[1] = static_cast<std::uint8_t>(crc.value() >> 8U);
-  const std::size_t total = 2 + payload;
-  std::size_t count = 0;
-  bool toggle = false;
-  for (std::size_t at = 0; at < total; at += 7) {
-    CanFrame& f = frames[count++];
-    f = CanFrame{};
-    f.id = make_service_id(kGetNodeInfoPriority, kGetNodeInfoServiceId, false, destination, source);
-    f.extended = true;
-    const std::size_t chunk = total - at < 7 ? total - at : 7;
-    for (std::size_t i = 0; i < chunk; ++i) f.data[i] = stream[at + i];
-    f.data[chunk] = encode_tail_byte(TailByte{at == 0, at + chunk == total, toggle, transfer_id});
-    f.dlc = static_cast<std::uint8_t>(chunk + 1);
-    toggle = !toggle;
-  }
+  std::array<std::uint8_t, kGetNodeInfoMaxPayload> payload{};
+  const std::size_t n = get_node_info_payload(info, payload.data());
+  std::array<CanFrame, kGetNodeInfoMaxFrames> out{};
+  const std::size_t count =
+      encode_transfer(make_service_id(kGetNodeInfoPriority, kGetNodeInfoServiceId, false, destination, source),
+                      kGetNodeInfoSignature, payload.data(), n, transfer_id, out);
+  for (std::size_t i = 0; i < count; ++i) frames[i] = out[i];
   return count;
 }
 

@@ -8,6 +8,7 @@ add_executable(protocol_tests
   get_node_info_test.cpp
   mocap_pose_test.cpp
   node_status_test.cpp
+  param_service_codec_test.cpp
   raw_command_test.cpp
   raw_imu_test.cpp
   transfer_crc_test.cpp

@@ -71,3 +71,29 @@ gtest_discover_tests(fixed_point_tests)
 add_executable(fuzz_findings_tests fuzz_findings_test.cpp)
 target_link_libraries(fuzz_findings_tests PRIVATE fc_core sil_candump sil_experiment GTest::gtest_main fc_warnings)
 gtest_discover_tests(fuzz_findings_tests)
+
+# --- Parameters (issue 9): the registry over the flight configuration, the DroneCAN
+# parameter services, and the two-copy flash store against a model of the STM32F4's flash
+# interface from RM0090 (docs/parameters.md).
+add_executable(parameter_tests
+  parameter_file_storage_test.cpp
+  parameter_registry_test.cpp
+  parameter_service_test.cpp
+  parameter_store_test.cpp
+)
+target_link_libraries(parameter_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
+target_include_directories(parameter_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(parameter_tests)
+# docs/parameters.md holds the table this program generates from the registry, verbatim.
+add_executable(parameter_table_markdown parameter_table_markdown_main.cpp)
+target_link_libraries(parameter_table_markdown PRIVATE fc_interfaces fc_warnings)
+target_include_directories(parameter_table_markdown PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME parameter_table_doc
+         COMMAND parameter_table_markdown --check ${PROJECT_SOURCE_DIR}/docs/parameters.md)
+# It replaces the global allocation functions: not in the AddressSanitizer build (as no_heap_test).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  add_executable(parameter_no_heap_test parameter_no_heap_test.cpp)
+  target_link_libraries(parameter_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
+  target_include_directories(parameter_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(parameter_no_heap_test)
+endif()
