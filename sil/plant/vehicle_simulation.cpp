@@ -108,7 +108,12 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
 
 fc::ImuSample<double> VehicleSimulation::imu_sample() {
   if (imu_this_tick_) return imu_sample_;
-  imu_sample_ = imu_.sample(plant_.state(), plant_.acceleration_m_s2(), plant_.params().gravity_m_s2);
+  // Standing on the ground the vehicle does not accelerate: the ground's reaction balances
+  // gravity and any thrust short of lift-off (rest_on_ground holds it there), so the
+  // accelerometer reads -g, not the free fall the unconstrained dynamics would give.
+  const std::array<double, 3> acceleration_m_s2 =
+      has_ground_ && on_ground_ ? std::array<double, 3>{0.0, 0.0, 0.0} : plant_.acceleration_m_s2();
+  imu_sample_ = imu_.sample(plant_.state(), acceleration_m_s2, plant_.params().gravity_m_s2);
   imu_this_tick_ = true;
   return imu_sample_;
 }

@@ -154,5 +154,26 @@ TEST(VehicleSimulation, DropoutSilencesThePoseFix) {
   }
 }
 
+// Standing on the ground (fc_node --flight commanded's start, plant_node --start-on-ground)
+// the vehicle does not accelerate: the accelerometer reads -g, as at rest. Without the
+// ground, the same vehicle with its rotors stopped falls freely and reads zero (at release,
+// before drag acts).
+TEST(VehicleSimulation, OnTheGroundTheAccelerometerReadsMinusGravityNotFreeFall) {
+  VehicleScenario s;
+  s.imu = ImuParams::ideal();
+  s.disturbances.enabled = false;  // free fall reads exactly zero only without F_d
+  VehicleSimulation grounded(s, fc::VehicleState<double>{}), falling(s, fc::VehicleState<double>{});
+  const double g = grounded.plant().params().gravity_m_s2;
+  grounded.set_ground(0.0);
+  EXPECT_NEAR(falling.imu_sample().specific_force_m_s2[2], 0.0, 1e-9);
+  const fc::RotorCommand<double> stopped{};
+  for (int k = 0; k < 20; ++k) grounded.step(stopped);
+  ASSERT_TRUE(grounded.on_ground());
+  const fc::ImuSample<double> on_ground = grounded.imu_sample();
+  EXPECT_NEAR(on_ground.specific_force_m_s2[0], 0.0, 1e-9);
+  EXPECT_NEAR(on_ground.specific_force_m_s2[1], 0.0, 1e-9);
+  EXPECT_NEAR(on_ground.specific_force_m_s2[2], -g, 1e-9);
+}
+
 }  // namespace
 }  // namespace sil
