@@ -88,6 +88,18 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
   }
   plant_.set_rotor_speeds(command);
   plant_.advance(tick_s_);
+  if (has_ground_) {
+    const double vz_m_s = plant_.state().velocity_m_s[2];
+    const bool was_on_ground = on_ground_;
+    on_ground_ = plant_.rest_on_ground(ground_z_m_);
+    if (on_ground_) {
+      ++ground_ticks_;
+      if (!was_on_ground) {
+        ++ground_arrivals_;
+        if (vz_m_s > max_impact_speed_m_s_) max_impact_speed_m_s_ = vz_m_s;
+      }
+    }
+  }
   ++tick_;
   measured_this_tick_ = false;
   imu_this_tick_ = false;
@@ -96,7 +108,12 @@ void VehicleSimulation::step(const fc::RotorCommand<double>& command) {
 
 fc::ImuSample<double> VehicleSimulation::imu_sample() {
   if (imu_this_tick_) return imu_sample_;
-  imu_sample_ = imu_.sample(plant_.state(), plant_.acceleration_m_s2(), plant_.params().gravity_m_s2);
+  // Standing on the ground the vehicle does not accelerate: the ground's reaction balances
+  // gravity and any thrust short of lift-off (rest_on_ground holds it there), so the
+  // accelerometer reads -g, not the free fall the unconstrained dynamics would give.
+  const std::array<double, 3> acceleration_m_s2 =
+      has_ground_ && on_ground_ ? std::array<double, 3>{0.0, 0.0, 0.0} : plant_.acceleration_m_s2();
+  imu_sample_ = imu_.sample(plant_.state(), acceleration_m_s2, plant_.params().gravity_m_s2);
   imu_this_tick_ = true;
   return imu_sample_;
 }
