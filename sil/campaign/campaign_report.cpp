@@ -201,18 +201,31 @@ bool write_timing_json(const std::string& path, const CampaignSpec& spec, const 
 void print_statistics_table(const CampaignResults& r) {
   std::printf("%-13s %-16s %5s %7s %6s %8s %9s %9s %9s %9s %9s %8s\n", "controller", "config", "runs", "tumbles",
               "nonfin", "env_held", "win_p50", "win_p95", "win_max", "fin_p50", "fin_p95", "tilt_max");
-  auto mm = [](const std::optional<Quantiles>& q, double Quantiles::*field) {
-    return q ? q.value().*field * 1e3 : kNoValue;
+  // A statistic over no run (no run flew the window) prints as "-", not as a number.
+  struct Cell {
+    char text[16];
+  };
+  auto cell = [](std::optional<double> v) {
+    Cell c{};
+    if (v) {
+      std::snprintf(c.text, sizeof c.text, "%.3g", *v);
+    } else {
+      std::snprintf(c.text, sizeof c.text, "-");
+    }
+    return c;
+  };
+  auto mm = [&cell](const std::optional<Quantiles>& q, double Quantiles::*field) {
+    return cell(q ? std::optional<double>(q.value().*field * 1e3) : std::nullopt);
   };
   for (std::size_t c = 0; c < r.spec.controllers.size(); ++c) {
     for (std::size_t k = 0; k < r.spec.configs.size(); ++k) {
       const ControllerStatistics s = statistics_for(r, c, k);
-      std::printf("%-13s %-16s %5zu %7zu %6zu %8zu %9.3g %9.3g %9.3g %9.3g %9.3g %8.3g\n", controller_name(r.spec, c),
+      std::printf("%-13s %-16s %5zu %7zu %6zu %8zu %9s %9s %9s %9s %9s %8s\n", controller_name(r.spec, c),
                   config_name(r.spec, k), s.runs, s.tumbles, s.non_finite, s.envelope_held,
-                  mm(s.window_err_m, &Quantiles::p50), mm(s.window_err_m, &Quantiles::p95),
-                  mm(s.window_err_m, &Quantiles::max), mm(s.final_window_err_m, &Quantiles::p50),
-                  mm(s.final_window_err_m, &Quantiles::p95),
-                  s.max_true_tilt_deg ? s.max_true_tilt_deg->max : kNoValue);
+                  mm(s.window_err_m, &Quantiles::p50).text, mm(s.window_err_m, &Quantiles::p95).text,
+                  mm(s.window_err_m, &Quantiles::max).text, mm(s.final_window_err_m, &Quantiles::p50).text,
+                  mm(s.final_window_err_m, &Quantiles::p95).text,
+                  cell(s.max_true_tilt_deg ? std::optional<double>(s.max_true_tilt_deg->max) : std::nullopt).text);
     }
   }
   std::printf("(errors in mm: max over axes of max |e|; win = 18-22 s, fin = last 10 s; tilt in deg)\n");
