@@ -5,11 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <memory>
 
-#include "firmware/app/flight_application.hpp"
-#include "sil/plant/vehicle_simulation.hpp"
+#include "tests/integration/application_plant_loop.hpp"
 
 namespace {
 
@@ -17,11 +16,13 @@ using T = float;
 using fc::app::CommandKind;
 using fc::app::CommandResult;
 using fc::app::FlightMode;
-using fc::app::RotorDrive;
+using fc::app::mode_test::command;
+using fc::app::mode_test::start;
+using fc::app::mode_test::takeoff_to;
 
-constexpr std::uint64_t kTickUs = 1000;
-
-class ClosedLoop {
+/// The paper's controller on the state the plant measures (ideal sensors), or on the last one
+/// when the state is cut.
+class ClosedLoop : public fc::app::mode_test::ApplicationPlantLoop {
  public:
   static sil::VehicleScenario scenario(bool paper_disturbances) {
     sil::VehicleScenario s;  // the paper's perturbed plant (C_L 5 % below nominal), ideal sensors
@@ -29,40 +30,19 @@ class ClosedLoop {
     return s;
   }
 
-  explicit ClosedLoop(bool paper_disturbances = true) : vehicle_(scenario(paper_disturbances), fc::VehicleState<double>{}) {
-    fc::FlightControllerConfig<T> c = fc::FlightControllerConfig<T>::paper();
-    c.position_law = fc::PositionLawKind::kPpcNdicHdo;
-    c.set_decay_rates(fc::FlightControllerConfig<T>::kFeasibleDecayRates);
-    EXPECT_EQ(app_->configure(c, fc::app::FlightModeConfig<T>{}, fc::ReferenceTrajectory<T>::Params{}),
-              fc::app::FlightApplication<T>::ConfigureResult::kOk);
-    health_.fault_record_unread = false;
-    health_.crystal_running = true;
-    health_.watchdog_reset_unacknowledged = false;
-    health_.parameters_valid = true;
-    health_.escs_reporting = true;
-  }
+  explicit ClosedLoop(bool paper_disturbances = true)
+      : ApplicationPlantLoop(scenario(paper_disturbances), fc::FlightControllerConfig<T>::paper()) {}
 
-  fc::app::FlightModeOutput<T> tick(fc::app::FlightCommand<T> command = {}) {
-    const std::uint64_t now_us = tick_ * kTickUs;
-    fc::app::FlightModeInputs<T> in;
-    in.now_us = now_us;
-    in.has_state = true;
+  fc::app::FlightModeOutput<T> tick(const fc::app::FlightCommand<T>& command = {}) {
     if (state_alive_) {
-      state_time_us_ = now_us;
+      state_time_us_ = now_us();
       state_ = fc::cast_state<T>(vehicle_.measure());
     }
+    fc::app::FlightModeInputs<T> in;
+    in.has_state = true;
     in.state_time_us = state_time_us_;
     in.state = state_;
-    in.has_link = true;
-    in.link_time_us = now_us;
-    in.health = health_;
-    in.command = command;
-    const auto r = app_->tick(in);
-    last_ = r.mode;
-    for (std::size_t i = 0; i < 4; ++i) last_applied_.rotor_speed_rad_s[i] = r.command.rotor_speed_rad_s[i];
-    vehicle_.step(last_applied_);
-    ++tick_;
-    return last_;
+    return tick_application(in, command);
   }
 
   /// The true position's distance from the reference this tick tracked, per axis (m).
@@ -74,33 +54,17 @@ class ClosedLoop {
     }
     return e;
   }
-  fc::app::FlightMode mode() const { return app_->machine().mode(); }
   const fc::FlightControllerStatus<T>& status() const { return app_->controller().status(); }
 
-  // The application holds the controller: large, so off the stack.
-  std::unique_ptr<fc::app::FlightApplication<T>> app_ = std::make_unique<fc::app::FlightApplication<T>>();
-  sil::VehicleSimulation vehicle_;
-  fc::app::HealthInputs health_{};
-  fc::app::FlightModeOutput<T> last_{};
-  fc::RotorCommand<double> last_applied_{};
-  std::uint64_t tick_ = 0;
   bool state_alive_ = true;  ///< false: no new state reaches the controller (the link is cut)
   std::uint64_t state_time_us_ = 0;
   fc::VehicleState<T> state_{};
 };
 
-fc::app::FlightCommand<T> command(CommandKind kind) {
-  fc::app::FlightCommand<T> c;
-  c.kind = kind;
-  return c;
-}
-
 TEST(FlightModeClosedLoop, TakeoffHoverHelixHoldKill) {
   ClosedLoop loop;
-  ASSERT_EQ(loop.tick(command(CommandKind::kArm)).command_result, CommandResult::kAccepted);
-  fc::app::FlightCommand<T> takeoff = command(CommandKind::kTakeoff);
-  takeoff.height_m = 1.5F;
-  ASSERT_EQ(loop.tick(takeoff).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(loop.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(loop.tick(takeoff_to(1.5F)).command_result, CommandResult::kAccepted);
   // Takeoff to hover: the arrival tolerance (5 cm, 0.1 m/s) is met within 15 s.
   for (int k = 0; k < 15000 && loop.mode() == FlightMode::kTakeoff; ++k) loop.tick();
   ASSERT_EQ(loop.mode(), FlightMode::kHover);
@@ -114,9 +78,7 @@ TEST(FlightModeClosedLoop, TakeoffHoverHelixHoldKill) {
   EXPECT_LT(worst_hover_m, 0.01);
   // The helix from the hover point: inside the controller's own envelope on every tick, the
   // PPC transform never clamped, never at the tilt limit.
-  fc::app::FlightCommand<T> helix = command(CommandKind::kStartReference);
-  helix.reference = fc::ReferenceKind::kHelix;
-  ASSERT_EQ(loop.tick(helix).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(loop.tick(start<T>(fc::ReferenceKind::kHelix)).command_result, CommandResult::kAccepted);
   const std::uint32_t clamps_before = loop.status().envelope_clamp_count;
   const std::uint32_t tilt_before = loop.status().tilt_limited_count;
   double worst_over_rho = 0.0;
@@ -136,11 +98,11 @@ TEST(FlightModeClosedLoop, TakeoffHoverHelixHoldKill) {
   EXPECT_EQ(loop.status().envelope_clamp_count, clamps_before);
   EXPECT_EQ(loop.status().tilt_limited_count, tilt_before);
   // Hold, then kill: the rotors get 0 rad/s on the kill's own tick.
-  EXPECT_EQ(loop.tick(command(CommandKind::kHold)).mode, FlightMode::kHover);
+  EXPECT_EQ(loop.tick(command<T>(CommandKind::kHold)).mode, FlightMode::kHover);
   for (int k = 0; k < 2000; ++k) loop.tick();
-  const auto out = loop.tick(command(CommandKind::kKill));
+  const auto out = loop.tick(command<T>(CommandKind::kKill));
   EXPECT_EQ(out.mode, FlightMode::kDisarmed);
-  for (const double w : loop.last_applied_.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
+  for (const double w : loop.applied_.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
   EXPECT_EQ(loop.app_->flights_started(), 1U);
 }
 
@@ -155,10 +117,8 @@ struct DescentRecord {
 /// Hover 3 m up, cut the state, record the open-loop descent on the plant's truth.
 DescentRecord descend_after_state_loss(ClosedLoop& loop) {
   DescentRecord r;
-  EXPECT_EQ(loop.tick(command(CommandKind::kArm)).command_result, CommandResult::kAccepted);
-  fc::app::FlightCommand<T> takeoff = command(CommandKind::kTakeoff);
-  takeoff.height_m = 3.0F;
-  EXPECT_EQ(loop.tick(takeoff).command_result, CommandResult::kAccepted);
+  EXPECT_EQ(loop.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  EXPECT_EQ(loop.tick(takeoff_to(3.0F)).command_result, CommandResult::kAccepted);
   for (int k = 0; k < 20000 && loop.mode() != FlightMode::kHover; ++k) loop.tick();
   EXPECT_EQ(loop.mode(), FlightMode::kHover);
   for (int k = 0; k < 5000; ++k) loop.tick();
@@ -173,7 +133,7 @@ DescentRecord descend_after_state_loss(ClosedLoop& loop) {
   const double z0_m = loop.vehicle_.truth().position_m[2];
   int ticks = 0;
   while (loop.mode() == FlightMode::kFailsafeDescent) {
-    for (const double w : loop.last_applied_.rotor_speed_rad_s) EXPECT_EQ(w, loop.last_applied_.rotor_speed_rad_s[0]);
+    for (const double w : loop.applied_.rotor_speed_rad_s) EXPECT_EQ(w, loop.applied_.rotor_speed_rad_s[0]);
     const fc::VehicleState<double> s = loop.vehicle_.truth();
     const double tilt = std::fmax(std::fabs(s.euler_rad[0]), std::fabs(s.euler_rad[1]));
     r.max_tilt_rad = std::fmax(r.max_tilt_rad, tilt);
@@ -185,7 +145,7 @@ DescentRecord descend_after_state_loss(ClosedLoop& loop) {
   r.duration_s = 1e-3 * ticks;
   r.fallen_m = loop.vehicle_.truth().position_m[2] - z0_m;
   EXPECT_EQ(loop.mode(), FlightMode::kDisarmed);
-  for (const double w : loop.last_applied_.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
+  for (const double w : loop.applied_.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
   std::printf("descent: %.3f m in %.3f s, %.3f m/s at the stop, tilt %.4f rad at 1 s, max %.4f rad\n", r.fallen_m,
               r.duration_s, r.speed_at_stop_m_s, r.tilt_at_1s_rad, r.max_tilt_rad);
   // No re-arm: the state comes back, the machine stays disarmed.

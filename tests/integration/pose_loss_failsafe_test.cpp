@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 
-#include "firmware/app/flight_application.hpp"
 #include "firmware/estimation/inertial_navigation_filter.hpp"
-#include "sil/plant/vehicle_simulation.hpp"
+#include "tests/integration/application_plant_loop.hpp"
 
 namespace {
 
@@ -24,29 +24,23 @@ using fc::app::CommandKind;
 using fc::app::CommandResult;
 using fc::app::FlightMode;
 using fc::app::RotorDrive;
+using fc::app::mode_test::command;
+using fc::app::mode_test::start;
+using fc::app::mode_test::takeoff_to;
 
-constexpr std::uint64_t kTickUs = 1000;
 constexpr double kTick_s = 1e-3;
 
-class EstimatorLoop {
+/// The flight configuration on the onboard estimator's state, from the plant's IMU samples and
+/// pose fixes (the fixes refused while the pose is cut), over a ground plane.
+class EstimatorLoop : public fc::app::mode_test::ApplicationPlantLoop {
  public:
   explicit EstimatorLoop(std::uint64_t seed, bool paper_disturbances = false)
-      : vehicle_(scenario(seed, paper_disturbances), fc::VehicleState<double>{}) {
+      : ApplicationPlantLoop(scenario(seed, paper_disturbances), fc::FlightControllerConfig<T>::flight()) {
     vehicle_.set_ground(0.0);
-    fc::FlightControllerConfig<T> c = fc::FlightControllerConfig<T>::flight();
-    c.position_law = fc::PositionLawKind::kPpcNdicHdo;
-    c.set_decay_rates(fc::FlightControllerConfig<T>::kFeasibleDecayRates);
-    EXPECT_EQ(app_->configure(c, fc::app::FlightModeConfig<T>{}, fc::ReferenceTrajectory<T>::Params{}),
-              fc::app::FlightApplication<T>::ConfigureResult::kOk);
     fc::InertialNavigationFilter<T>::Params p{};
     p.dt_s = static_cast<T>(kTick_s);
     p.pose_latency_ticks = 5;
     EXPECT_EQ(filter_->configure(p), fc::InertialNavigationFilter<T>::ConfigureResult::kOk);
-    health_.fault_record_unread = false;
-    health_.crystal_running = true;
-    health_.watchdog_reset_unacknowledged = false;
-    health_.parameters_valid = true;
-    health_.escs_reporting = true;
   }
 
   static sil::VehicleScenario scenario(std::uint64_t seed, bool paper_disturbances) {
@@ -56,8 +50,7 @@ class EstimatorLoop {
     return s;
   }
 
-  fc::app::FlightModeOutput<T> tick(fc::app::FlightCommand<T> command = {}) {
-    const std::uint64_t now_us = tick_ * kTickUs;
+  fc::app::FlightModeOutput<T> tick(const fc::app::FlightCommand<T>& command = {}) {
     const fc::ImuSample<double> imu = vehicle_.imu_sample();
     fc::PoseFix<double> fix = vehicle_.pose_fix();
     if (pose_cut_) fix.valid = false;
@@ -74,42 +67,19 @@ class EstimatorLoop {
     estimate_ = filter_->update(imu_t, fix_t);
 
     fc::app::FlightModeInputs<T> in;
-    in.now_us = now_us;
     in.has_state = filter_->initialized();
-    in.state_time_us = now_us;
+    in.state_time_us = now_us();
     in.state = estimate_;
     in.position_dead_reckoned_us = kTickUs * filter_->ticks_since_accepted_fix();
-    in.has_link = true;
-    in.link_time_us = now_us;
-    in.health = health_;
-    in.command = command;
-    const auto r = app_->tick(in);
-    last_ = r.mode;
-    for (std::size_t i = 0; i < 4; ++i) applied_.rotor_speed_rad_s[i] = r.command.rotor_speed_rad_s[i];
-    vehicle_.step(applied_);
-    ++tick_;
-    return last_;
+    return tick_application(in, command);
   }
 
-  FlightMode mode() const { return app_->machine().mode(); }
   double time_s() const { return static_cast<double>(tick_) * kTick_s; }
 
-  std::unique_ptr<fc::app::FlightApplication<T>> app_ = std::make_unique<fc::app::FlightApplication<T>>();
   std::unique_ptr<fc::InertialNavigationFilter<T>> filter_ = std::make_unique<fc::InertialNavigationFilter<T>>();
-  sil::VehicleSimulation vehicle_;
-  fc::app::HealthInputs health_{};
-  fc::app::FlightModeOutput<T> last_{};
   fc::VehicleState<T> estimate_{};
-  fc::RotorCommand<double> applied_{};
-  std::uint64_t tick_ = 0;
   bool pose_cut_ = false;
 };
-
-fc::app::FlightCommand<T> command(CommandKind kind) {
-  fc::app::FlightCommand<T> c;
-  c.kind = kind;
-  return c;
-}
 
 double tilt_rad(const fc::VehicleState<double>& s) {
   return std::acos(std::cos(s.euler_rad[0]) * std::cos(s.euler_rad[1]));
@@ -120,15 +90,12 @@ double tilt_rad(const fc::VehicleState<double>& s) {
 void fly_to_helix(EstimatorLoop& loop, double helix_s) {
   // The estimator starts from the first fix; let it settle on the ground for 2 s.
   for (int k = 0; k < 2000; ++k) loop.tick();
-  ASSERT_EQ(loop.tick(command(CommandKind::kArm)).command_result, CommandResult::kAccepted);
-  fc::app::FlightCommand<T> takeoff = command(CommandKind::kTakeoff);
-  takeoff.height_m = 1.5F;
-  ASSERT_EQ(loop.tick(takeoff).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(loop.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(loop.tick(takeoff_to(1.5F)).command_result, CommandResult::kAccepted);
   for (int k = 0; k < 15000 && loop.mode() == FlightMode::kTakeoff; ++k) loop.tick();
   ASSERT_EQ(loop.mode(), FlightMode::kHover);
   for (int k = 0; k < 3000; ++k) loop.tick();
-  fc::app::FlightCommand<T> helix = command(CommandKind::kStartReference);
-  helix.reference = fc::ReferenceKind::kHelix;
+  const fc::app::FlightCommand<T> helix = start<T>(fc::ReferenceKind::kHelix);
   fc::app::CommandResult started = CommandResult::kNotSettled;
   for (int k = 0; k < 5000 && started != CommandResult::kAccepted; ++k) started = loop.tick(helix).command_result;
   ASSERT_EQ(started, CommandResult::kAccepted);

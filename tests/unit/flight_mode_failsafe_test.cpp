@@ -8,6 +8,7 @@
 namespace fc::app {
 namespace {
 
+using mode_test::auto_count;
 using mode_test::command;
 using mode_test::Harness;
 using mode_test::start;
@@ -17,15 +18,9 @@ class FlightModeFailsafe : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(FlightModeFailsafe, Scalars);
 
-template <typename T>
-std::uint32_t auto_count(const Harness<T>& h, AutoTransition cause) {
-  return h.machine.counters().auto_transitions[static_cast<std::size_t>(cause)];
-}
-
 TYPED_TEST(FlightModeFailsafe, StaleStateInEveryFlyingModeStartsTheDescentJustAfterTheTimeout) {
   using T = TypeParam;
-  for (const FlightMode mode : {FlightMode::kTakeoff, FlightMode::kHover, FlightMode::kTrajectory, FlightMode::kLand,
-                                FlightMode::kFailsafeHold}) {
+  for (const FlightMode mode : mode_test::kFlyingModes) {
     Harness<T> h;
     h.reach(mode);
     h.state_alive = false;

@@ -10,6 +10,7 @@
 namespace fc::app {
 namespace {
 
+using mode_test::auto_count;
 using mode_test::command;
 using mode_test::Harness;
 
@@ -18,15 +19,9 @@ class FlightModePoseLoss : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(FlightModePoseLoss, Scalars);
 
-template <typename T>
-std::uint32_t auto_count(const Harness<T>& h, AutoTransition cause) {
-  return h.machine.counters().auto_transitions[static_cast<std::size_t>(cause)];
-}
-
 TYPED_TEST(FlightModePoseLoss, DeadReckonedBeyondTheTimeoutStartsTheAttitudeHeldDescent) {
   using T = TypeParam;
-  for (const FlightMode mode : {FlightMode::kTakeoff, FlightMode::kHover, FlightMode::kTrajectory, FlightMode::kLand,
-                                FlightMode::kFailsafeHold}) {
+  for (const FlightMode mode : mode_test::kFlyingModes) {
     Harness<T> h;
     h.reach(mode);
     const auto timeout_us = static_cast<std::uint64_t>(std::llround(static_cast<double>(h.machine.config().pose_loss_timeout_s) * 1e6));

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/app/flight_mode_machine.hpp"
@@ -47,6 +49,10 @@ FlightCommand<T> start(ReferenceKind kind) {
   c.reference = kind;
   return c;
 }
+
+/// The modes with the vehicle flown in the air on the closed loop: each failsafe starts from any of them.
+inline constexpr std::array<FlightMode, 5> kFlyingModes = {FlightMode::kTakeoff, FlightMode::kHover, FlightMode::kTrajectory,
+                                                          FlightMode::kLand, FlightMode::kFailsafeHold};
 
 template <typename T>
 class Harness {
@@ -166,5 +172,11 @@ class Harness {
     }
   }
 };
+
+/// How often the machine has taken the automatic transition `cause`.
+template <typename T>
+std::uint32_t auto_count(const Harness<T>& h, AutoTransition cause) {
+  return h.machine.counters().auto_transitions[static_cast<std::size_t>(cause)];
+}
 
 }  // namespace fc::app::mode_test

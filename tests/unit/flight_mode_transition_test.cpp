@@ -9,6 +9,7 @@
 namespace fc::app {
 namespace {
 
+using mode_test::auto_count;
 using mode_test::command;
 using mode_test::go_to;
 using mode_test::Harness;
@@ -19,11 +20,6 @@ template <typename T>
 class FlightModeTransitions : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(FlightModeTransitions, Scalars);
-
-template <typename T>
-std::uint32_t auto_count(const Harness<T>& h, AutoTransition cause) {
-  return h.machine.counters().auto_transitions[static_cast<std::size_t>(cause)];
-}
 
 template <typename T>
 T distance(const VehicleState<T>& s, const Vec3<T>& p) {
