@@ -3,29 +3,10 @@ fc_node.json (commands, mode transitions), mode_log.csv (fc_node: mode, referenc
 rotor command per tick), controller_log.csv (fc_node: the controller's limit counters), the
 plant's truth (ppc-ndic-hdo_float_feasible.csv, every 5th tick, and plant_node.json) and the
 ground tool's gs.json. Usage: check_flight_modes.py OUT BOOT_RC WALL_S"""
-import csv, json, math, os, sys
+import math, sys
+from vcan_check import begin, check, finish, info, load, rows, status
 
-out, boot_rc, wall = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-passed = failed = 0
-def check(name, ok, detail=""):
-    global passed, failed
-    passed += bool(ok); failed += not ok
-    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
-def info(text): print("info: " + text)
-def load(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return json.load(f)
-    except (OSError, ValueError): return {}
-def rows(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return list(csv.DictReader(f))
-    except OSError: return []
-status = {}
-try:
-    for line in open(os.path.join(out, "guest_status")):
-        k, v = line.split(); status[k] = int(v)
-except OSError: pass
-check("boot: with_vcan ran the guest script", boot_rc == 0, "exit %d, whole test %.1f s wall" % (boot_rc, wall))
+begin(sys.argv)
 
 G = 9.81
 MODES = ["disarmed", "armed", "takeoff", "hover", "trajectory", "land", "failsafe-hold", "failsafe-descent"]
@@ -217,5 +198,4 @@ if len(toggles) == 2 and fs and done:
           "state back at %.3f s, disarmed until the end (%.3f s), arms %s" % (t_back / 1000, max(mode_log) / 1000, fc.get("arms")))
 else:
     check("S: state loss", False, "toggles %s, transitions %s" % (toggles, fc.get("mode_transitions")))
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

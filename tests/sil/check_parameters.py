@@ -5,28 +5,10 @@ flight application holds), fc_node's mode_log.csv (the rotor command per tick) a
 truth (the rotors' speed). The parameter list is compared with the table of docs/parameters.md
 (generated from the registry; the ctest parameter_table_doc keeps it so).
 Usage: check_parameters.py OUT BOOT_RC WALL_S PARAMETERS_MD"""
-import csv, json, math, os, re, sys
+import math, re, sys
+from vcan_check import begin, check, finish, load, rows, status
 
-out, boot_rc, wall, doc = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
-passed = failed = 0
-def check(name, ok, detail=""):
-    global passed, failed
-    passed += bool(ok); failed += not ok
-    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
-def load(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return json.load(f)
-    except (OSError, ValueError): return {}
-def rows(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return list(csv.DictReader(f))
-    except OSError: return []
-status = {}
-try:
-    for line in open(os.path.join(out, "guest_status")):
-        k, v = line.split(); status[k] = int(v)
-except OSError: pass
-check("boot: with_vcan ran the guest script", boot_rc == 0, "exit %d, whole test %.1f s wall" % (boot_rc, wall))
+doc = begin(sys.argv)[0]
 keys = ("r1_gs_disarmed", "r1_gs_armed", "r1_plant", "r1_fc", "r2_gs", "r2_plant", "r2_fc")
 check("every process exited 0 (every expect-param / expect-value of the scripts held)",
       all(status.get(k) == 0 for k in keys), " ".join("%s=%s" % (k, status.get(k)) for k in keys))
@@ -176,5 +158,4 @@ apps2, in2 = fc2.get("applications", []), fc2.get("in_use", {})
 check("restart: applied once at boot; the controller holds the saved gain",
       [a["cause"] for a in apps2] == ["boot"] and in2.get("ctl.pos.k_p_1_s2") == [4, 4, 5.5],
       "applications %s, k_p %s" % (apps2, in2.get("ctl.pos.k_p_1_s2")))
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

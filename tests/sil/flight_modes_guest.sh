@@ -3,21 +3,9 @@
 # flights of fc_node (--flight commanded, the default), scripted with ground_station, against
 # plant_node standing on the ground (--start-on-ground), lockstep. Usage: flight_modes_guest.sh OUT BUILD
 set -u
-out=$1 build=$2
-ROOT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-fc=$build/firmware/app/linux/fc_node
-plant=$build/sil/nodes/plant_node
-gs=$build/sil/nodes/ground_station
-log() { printf 'flight_modes_guest: %s\n' "$*" >&2; }
-
-# Waits until fc_node's socket is bound (its two filters are listed), at most 5 s.
-wait_bound() {
-    for ((i = 0; i < 250; i++)); do
-        (($(grep -c "^ *vcan0 " /proc/net/can/rcvlist_fil 2>/dev/null) >= $1)) && return 0
-        sleep 0.02
-    done
-    return 1
-}
+# shellcheck source=tests/sil/vcan_guest.sh
+. "$(dirname "${BASH_SOURCE[0]}")/vcan_guest.sh" "$@"  # out, build, ROOT_DIR, fc, plant, gs, log, wait_bound
+# fc_node (commanded, no --param-store) is bound once its two filters are listed.
 
 # --- Flight M: the mission under the paper's disturbances (the plant's default scenario).
 log "flight M: arm refused, arm, takeoff, hover, helix, land, touchdown; arm, takeoff, kill"

@@ -3,23 +3,11 @@
 # commanded --param-store (lockstep) and ground_station's param steps, then a restart of
 # fc_node with the same store. Usage: parameters_guest.sh OUT BUILD
 set -u
-out=$1 build=$2
-ROOT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-fc=$build/firmware/app/linux/fc_node
-plant=$build/sil/nodes/plant_node
-gs=$build/sil/nodes/ground_station
+# shellcheck source=tests/sil/vcan_guest.sh
+. "$(dirname "${BASH_SOURCE[0]}")/vcan_guest.sh" "$@"  # out, build, ROOT_DIR, fc, plant, gs, log, wait_bound
 store=$out/params.bin
-log() { printf 'parameters_guest: %s\n' "$*" >&2; }
-
-# Waits until fc_node's socket has its N filters (state, commands, GetNodeInfo, GetSet,
-# ExecuteOpcode), at most 5 s.
-wait_bound() {
-    for ((i = 0; i < 250; i++)); do
-        (($(grep -c "^ *vcan0 " /proc/net/can/rcvlist_fil 2>/dev/null) >= $1)) && return 0
-        sleep 0.02
-    done
-    return 1
-}
+# fc_node --param-store is bound once its 5 filters are listed (state, commands, GetNodeInfo,
+# GetSet, ExecuteOpcode).
 rm -f "$store"
 
 log "run 1: list, get, set, bad inputs (no state, disarmed); then with the plant: armed refusals, save"
