@@ -19,6 +19,15 @@ class FlightModePoseLoss : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(FlightModePoseLoss, Scalars);
 
+/// Hovering, the vehicle then left where each test puts it and the position dead-reckoned for
+/// 2 s, beyond pose_loss_timeout_s: the next tick starts the attitude-held descent.
+template <typename T>
+void lose_the_pose_in_hover(Harness<T>& h) {
+  h.reach(FlightMode::kHover);
+  h.follow = false;
+  h.position_dead_reckoned_us = 2000000;
+}
+
 TYPED_TEST(FlightModePoseLoss, DeadReckonedBeyondTheTimeoutStartsTheAttitudeHeldDescent) {
   using T = TypeParam;
   for (const FlightMode mode : mode_test::kFlyingModes) {
@@ -53,11 +62,9 @@ TYPED_TEST(FlightModePoseLoss, NoArmingAndNoIdleOnADeadReckonedPosition) {
 TYPED_TEST(FlightModePoseLoss, TheSetpointLevelsNullsTheVelocityAndSinks) {
   using T = TypeParam;
   Harness<T> h;
-  h.reach(FlightMode::kHover);
-  h.follow = false;
+  lose_the_pose_in_hover(h);
   h.state.velocity_m_s = {T(0), T(0), T(0)};
   h.state.euler_rad = {T(0.1), T(-0.1), T(0)};
-  h.position_dead_reckoned_us = 2000000;
   FlightModeOutput<T> out = h.tick();
   ASSERT_EQ(out.drive, RotorDrive::kAttitudeHeld);
   const FlightModeConfig<T>& c = h.machine.config();
@@ -92,9 +99,7 @@ TYPED_TEST(FlightModePoseLoss, TheSetpointLevelsNullsTheVelocityAndSinks) {
 TYPED_TEST(FlightModePoseLoss, TouchdownFromTheVelocityEstimateStopsTheRotors) {
   using T = TypeParam;
   Harness<T> h;
-  h.reach(FlightMode::kHover);
-  h.follow = false;
-  h.position_dead_reckoned_us = 2000000;
+  lose_the_pose_in_hover(h);
   const FlightModeConfig<T>& c = h.machine.config();
   // Still at v = 0 at the start: not a touchdown (the descent was not seen yet).
   h.state.velocity_m_s = {T(0), T(0), T(0)};
@@ -118,9 +123,7 @@ TYPED_TEST(FlightModePoseLoss, TouchdownFromTheVelocityEstimateStopsTheRotors) {
 TYPED_TEST(FlightModePoseLoss, ImuLossDuringItFallsBackToTheOpenLoopDescent) {
   using T = TypeParam;
   Harness<T> h;
-  h.reach(FlightMode::kHover);
-  h.follow = false;
-  h.position_dead_reckoned_us = 2000000;
+  lose_the_pose_in_hover(h);
   h.run_for(2.0);
   ASSERT_EQ(h.last.drive, RotorDrive::kAttitudeHeld);
   h.state_alive = false;  // no estimate any more
@@ -135,9 +138,7 @@ TYPED_TEST(FlightModePoseLoss, ImuLossDuringItFallsBackToTheOpenLoopDescent) {
 TYPED_TEST(FlightModePoseLoss, TheFixBackForTheRecoveryTimeLandsClosedLoop) {
   using T = TypeParam;
   Harness<T> h;
-  h.reach(FlightMode::kHover);
-  h.follow = false;
-  h.position_dead_reckoned_us = 2000000;
+  lose_the_pose_in_hover(h);
   h.run_for(1.0);
   h.position_dead_reckoned_us = 0;
   bool started = false;
