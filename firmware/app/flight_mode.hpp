@@ -91,7 +91,8 @@ struct FlightCommand {
 
 /// The answer to a command. kAccepted or the first check that failed, in this order for an
 /// arm command (the pre-arm checks): mode, state, attitude, motion, boot health, parameters,
-/// ESCs.
+/// ESCs reporting, ESC errors (the last appended after kUnknownCommand: the codes on the bus,
+/// flight_status_code.hpp, stay those of the earlier releases).
 enum class CommandResult : std::uint8_t {
   kAccepted,
   kNoCommand,                    ///< kNone: nothing was asked (not counted as a refusal)
@@ -111,9 +112,10 @@ enum class CommandResult : std::uint8_t {
   kNotRelative,                  ///< paper-helix starts at its own point, not at the vehicle
   kBeyondAuthority,              ///< its peak acceleration exceeds the tilt/lift authority share
   kUnknownCommand,               ///< a kind outside CommandKind (a corrupted byte)
+  kEscErrorsRising,              ///< an ESC's error count rose within the monitor's window
 };
 
-inline constexpr std::size_t kCommandResultCount = 18;
+inline constexpr std::size_t kCommandResultCount = 19;
 
 constexpr std::string_view command_result_name(CommandResult result) {
   switch (result) {
@@ -135,6 +137,7 @@ constexpr std::string_view command_result_name(CommandResult result) {
     case CommandResult::kNotRelative: return "not-relative";
     case CommandResult::kBeyondAuthority: return "beyond-authority";
     case CommandResult::kUnknownCommand: return "unknown-command";
+    case CommandResult::kEscErrorsRising: return "esc-errors-rising";
   }
   return "unknown";
 }

@@ -55,6 +55,7 @@ struct HealthInputs {
   bool watchdog_reset_unacknowledged = true;  ///< a watchdog reset since the last acknowledge
   bool parameters_valid = false;              ///< the flight parameters configured
   bool escs_reporting = false;                ///< every ESC reported within its timeout
+  bool esc_errors_steady = false;             ///< no ESC's error count rose lately (esc_health_monitor.hpp)
 };
 
 template <typename T>

@@ -71,6 +71,7 @@ CommandResult FlightModeMachine<T>::pre_arm_check(const FlightModeInputs<T>& in)
   if (in.health.watchdog_reset_unacknowledged) return CommandResult::kWatchdogResetUnacknowledged;
   if (!configured_ || !in.health.parameters_valid) return CommandResult::kParametersInvalid;
   if (!in.health.escs_reporting) return CommandResult::kEscsNotReporting;
+  if (!in.health.esc_errors_steady) return CommandResult::kEscErrorsRising;
   return CommandResult::kAccepted;
 }
 

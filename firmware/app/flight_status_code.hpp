@@ -6,7 +6,8 @@
 // vendor_specific_status_code:
 //   bits 0..3   FlightMode (0 disarmed .. 7 failsafe-descent)
 //   bits 4..7   CommandKind of the last command judged (0: none yet)
-//   bits 8..12  CommandResult of that command (0 accepted, 3 state-stale, ...; flight_mode.hpp)
+//   bits 8..12  CommandResult of that command (0 accepted, 3 state-stale, ..., 18
+//               esc-errors-rising; flight_mode.hpp)
 //   bits 13..15 answer count mod 8: a new value means a new answer (the node also sends a
 //               NodeStatus at once after each command it judges, besides the 1 Hz ones)
 // health: OK, WARNING in failsafe-hold (link lost), ERROR in failsafe-descent (state lost).

@@ -31,6 +31,7 @@
 #include "firmware/protocol/get_node_info.hpp"
 #include "firmware/protocol/node_status.hpp"
 #include "firmware/protocol/param_services.hpp"
+#include "firmware/protocol/restart_node.hpp"
 #include "firmware/protocol/service_transfer.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "hal/linux/command_line.hpp"
@@ -64,7 +65,7 @@ void usage() {
             "                      (--script FILE | --run \"step; step; ...\")\n"
             "steps: arm | disarm | kill | hold | land | takeoff H | goto X Y Z | start REFERENCE\n"
             "       | expect RESULT | wait-mode MODE [TIMEOUT_S] | wait-node-s S | sleep S\n"
-            "       | heartbeat on|off | shell COMMAND | info\n"
+            "       | heartbeat on|off | shell COMMAND | info | restart [bad-magic]\n"
             "       | param list | param get NAME | param set NAME VALUE [integer|real|boolean|string]\n"
             "       | param save | param erase | param opcode N | param malformed getset|opcode|crc\n"
             "       | param source N | expect-param RESULT | expect-value NUMBER");
@@ -86,14 +87,15 @@ class GroundStation {
       return fc::protocol::AcceptanceFilter{
           fc::protocol::make_service_id(0, type, false, 0, static_cast<std::uint8_t>(options_.node_id)), 0x00FF80FFU};
     };
-    const fc::protocol::AcceptanceFilter filters[4] = {
+    const fc::protocol::AcceptanceFilter filters[5] = {
         fc::protocol::node_status_filter(static_cast<std::uint8_t>(options_.node_id)),
         fc::protocol::service_filter(fc::protocol::kGetNodeInfoServiceId, false, fc::protocol::kGroundStationNodeId),
-        response_from_node(fc::protocol::kParamGetSetServiceId), response_from_node(fc::protocol::kParamExecuteOpcodeServiceId)};
+        response_from_node(fc::protocol::kParamGetSetServiceId), response_from_node(fc::protocol::kParamExecuteOpcodeServiceId),
+        response_from_node(fc::protocol::kRestartNodeServiceId)};
     fc::hal::linux_host::SocketCanOptions so;
     so.interface_name = options_.interface_name.c_str();
     so.filters = filters;
-    so.filter_count = 4;
+    so.filter_count = 5;
     if (!bus_.open(so)) {
       std::fprintf(stderr, "ground_station: %s: %s (%s)\n", options_.interface_name.c_str(), bus_.last_error(),
                    std::strerror(errno));
@@ -143,6 +145,13 @@ class GroundStation {
     for (std::size_t i = 0; i < n; ++i) {
       if (((frames[i].id >> 7) & 1U) != 0U) {  // a service frame: a response to us
         const auto type = static_cast<std::uint8_t>((frames[i].id >> 16) & 0xFFU);
+        bool restart_ok = false;
+        std::uint8_t restart_tid = 0;
+        if (fc::protocol::decode_restart_node_response(frames[i], static_cast<std::uint8_t>(options_.node_id),
+                                                       fc::protocol::kGroundStationNodeId, restart_ok, restart_tid)) {
+          if (restart_tid == restart_tid_sent_) restart_answer_ = restart_ok ? 1 : 0;
+          continue;
+        }
         if ((frames[i].id & 0x7FU) == options_.node_id &&
             (type == fc::protocol::kParamGetSetServiceId || type == fc::protocol::kParamExecuteOpcodeServiceId)) {
           sil::ground::ServiceResponseAssembler::Response r;
@@ -165,6 +174,12 @@ class GroundStation {
         continue;
       }
       got = true;
+      if (have_status_ && m.uptime_s < uptime_s_) {  // the node restarted: its uptime began again
+        uptime_before_restarts_s_ += uptime_s_;
+        std::printf("ground_station: node %ld restarted (uptime %u s -> %u s)\n", options_.node_id, uptime_s_, m.uptime_s);
+        event("\"event\": \"node-restarted\", \"uptime_before_s\": " + std::to_string(uptime_s_) + ", \"uptime_s\": " +
+              std::to_string(m.uptime_s));
+      }
       statuses_.push_back({wall_s(), m.uptime_s, code});
       if (!have_status_ || code.mode != status_.mode) {
         std::printf("ground_station: node %ld mode %s (uptime %u s, health %u)\n", options_.node_id,
@@ -232,9 +247,11 @@ class GroundStation {
       }
       case StepKind::kWaitNodeSeconds: {
         while (!have_status_) poll(20'000);
-        const std::uint64_t target = uptime_s_ + static_cast<std::uint64_t>(std::ceil(s.seconds));
+        // On the node's uptime summed over its restarts: a restart does not reset the wait.
+        const auto node_s = [this] { return uptime_before_restarts_s_ + uptime_s_; };
+        const std::uint64_t target = node_s() + static_cast<std::uint64_t>(std::ceil(s.seconds));
         const std::uint64_t deadline = clock_.now_us() + static_cast<std::uint64_t>((s.seconds + 30.0) * 1e6);
-        while (uptime_s_ < target) {
+        while (node_s() < target) {
           if (clock_.now_us() >= deadline) return false;
           poll(20'000);
         }
@@ -277,6 +294,8 @@ class GroundStation {
       }
       case StepKind::kParam:
         return param_step(s);
+      case StepKind::kRestart:
+        return restart_step(s);
       case StepKind::kExpectParam: {
         const bool ok = last_param_result_ == s.param_value;
         if (!ok) std::printf("ground_station: %s: got %s\n", s.text.c_str(), last_param_result_.c_str());
@@ -302,6 +321,25 @@ class GroundStation {
       }
     }
     return false;
+  }
+
+  /// RestartNode with the magic (or a wrong one); the answer in last_param_result_.
+  bool restart_step(const Step& s) {
+    const bool bad_magic = s.param_number == 1;
+    restart_tid_sent_ = restart_tid_;
+    restart_tid_ = fc::protocol::next_transfer_id(restart_tid_);
+    restart_answer_ = -1;
+    const std::uint64_t magic = bad_magic ? fc::protocol::kRestartNodeMagic ^ 1U : fc::protocol::kRestartNodeMagic;
+    if (!bus_.try_send(fc::protocol::encode_restart_node_request(magic, static_cast<std::uint8_t>(options_.node_id),
+                                                                 restart_tid_sent_, fc::protocol::kGroundStationNodeId))) {
+      ++send_failures_;
+    }
+    const std::uint64_t deadline = clock_.now_us() + kAnswerTimeoutUs;
+    while (restart_answer_ < 0 && clock_.now_us() < deadline) poll(10'000);
+    last_param_result_ = restart_answer_ < 0 ? "no-answer" : (restart_answer_ == 1 ? "ok" : "refused");
+    std::printf("ground_station: %s -> %s\n", s.text.c_str(), last_param_result_.c_str());
+    event("\"event\": \"restart\", \"step\": \"" + s.text + "\", \"result\": \"" + last_param_result_ + "\"");
+    return restart_answer_ >= 0;
   }
 
   // --- Parameters ---------------------------------------------------------------------
@@ -514,6 +552,9 @@ class GroundStation {
   bool have_status_ = false;
   FlightStatusCode status_{};
   std::uint32_t uptime_s_ = 0;
+  std::uint64_t uptime_before_restarts_s_ = 0;
+  std::uint8_t restart_tid_ = 0, restart_tid_sent_ = 0;
+  int restart_answer_ = -1;  ///< -1 none yet, 0 refused, 1 ok
   CommandResult last_result_ = CommandResult::kNoCommand;
   std::vector<Event> events_;
   fc::protocol::GetNodeInfoResponseReader info_reader_{};

@@ -142,6 +142,11 @@ bool parse_step(const std::string& line, Step& s) {
     return args.empty();
   }
   if (verb == "param") return parse_param(args, s);
+  if (verb == "restart") {
+    s.kind = StepKind::kRestart;
+    s.param_number = args.size() == 1 ? 1 : 0;  // 1: a wrong magic number
+    return args.empty() || (args.size() == 1 && args[0] == "bad-magic");
+  }
   if (verb == "expect-param") {
     s.kind = StepKind::kExpectParam;
     if (args.size() != 1) return false;

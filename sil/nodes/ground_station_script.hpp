@@ -14,6 +14,11 @@
 //   heartbeat on|off                            keep the link alive (default on, 20 Hz)
 //   shell COMMAND...                            run COMMAND with /bin/sh (e.g. a fault injection)
 //   info                                        uavcan.protocol.GetNodeInfo: name, version, commit, ID
+//   restart [bad-magic]                         uavcan.protocol.RestartNode (with the magic number, or
+//                                               a wrong one): ok | refused (ok false) | no-answer,
+//                                               checked with expect-param; a node's uptime that
+//                                               goes back (a restart) is reported and wait-node-s
+//                                               counts on across it
 // Parameters (uavcan.protocol.param.GetSet / ExecuteOpcode; results for expect-param):
 //   param list                                  GetSet by index from 0 until the empty name
 //                                               (found: at least one parameter)
@@ -44,7 +49,8 @@
 namespace sil::ground {
 
 enum class StepKind {
-  kCommand, kExpect, kWaitMode, kWaitNodeSeconds, kSleep, kHeartbeat, kShell, kInfo, kParam, kExpectParam, kExpectValue
+  kCommand, kExpect, kWaitMode, kWaitNodeSeconds, kSleep, kHeartbeat, kShell, kInfo, kParam, kExpectParam, kExpectValue,
+  kRestart
 };
 
 enum class ParamOp { kList, kGet, kSet, kOpcode, kMalformedGetSet, kMalformedOpcode, kMalformedCrc, kSource };

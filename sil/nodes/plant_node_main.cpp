@@ -6,6 +6,7 @@
 //              [--invalid-state-after-s S]   (sensor fault: NaN position from flight time S on)
 //              [--start-on-ground] [--sensor-fault-on-signal]
 //              [--state-source truth|estimator]   (with the other scenario options)
+//              [--esc-status on|off] [--esc-status-from-s S]   (the ESCs' uavcan.equipment.esc.Status)
 //
 // --state-source estimator: instead of the state, the plant publishes its sensors as the
 // onboard estimator reads them (docs/estimation.md): the IMU model's sample as
@@ -26,6 +27,24 @@
 // ESC command timeout: a real ESC stops its motor when commands stop. Here: when no valid
 // command arrived for more than --command-timeout-ms (default 50 ms of simulated time =
 // 50 ticks) the rotors are commanded to 0.
+//
+// The ESCs' uavcan.equipment.esc.Status (firmware/protocol/esc_status.hpp): each of the four
+// ESCs at 10 Hz, staggered by 25 ms (ESC i on the plant ticks k with k mod 100 = 25 i), after
+// the tick's state, from plant time --esc-status-from-s on (default 0; a script delays it to
+// see the arm refused). On by default with --start-on-ground (the commanded flights, whose
+// pre-arm check needs it); off by default on the launch stand (the paper's experiment: its
+// flight controller program does not read it, and its recordings and bus-load figures are the
+// paper configuration's traffic); --esc-status on|off overrides. 10 Hz: DroneCAN ESCs publish their status at a configured rate,
+// typically 10..50 Hz; the flight controller uses it for liveness and errors only, and 10 Hz
+// keeps the four ESCs' 12 frames per 100 ms at 0.19 % of the classic bus (docs/can-protocol.md).
+//   rpm: the simulated rotor speed (QuadrotorPlant::rotor_speeds, rad/s) x 60 / (2 pi);
+//   power_rating_pct: 100 x speed / the rotor's maximum speed (the demand as a share of the
+//     ESC's range; a model of the speed, not of electrical power);
+//   error_count: the RawCommand frames from the flight controller the ESCs refused (decode
+//     failures) plus the command timeouts they stopped on; one count for all four ESCs,
+//     since one RawCommand frame drives them all;
+//   voltage 14.8 V, current 0 A, temperature 298.15 K: NOT MODELLED, fixed nominal values
+//     (a 4S battery's nominal voltage, 25 degC), so that no NaN reaches a consumer.
 //
 // Launch stand: the vehicle is held at the paper's initial state, with the simulated clock
 // stopped, until the first command with a rotor above 0 (the controller arms after 0.5 s of
@@ -56,6 +75,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -67,6 +87,7 @@
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/guidance/helix_trajectory.hpp"
 #include "firmware/protocol/bus_load.hpp"
+#include "firmware/protocol/esc_status.hpp"
 #include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/raw_command.hpp"
@@ -130,6 +151,9 @@ struct Options : fc::hal::linux_host::SilNodeOptions {
   double invalid_state_after_s = -1.0;
   bool start_on_ground = false;
   bool sensor_fault_on_signal = false;
+  /// The ESCs publish uavcan.equipment.esc.Status from this plant time on.
+  double esc_status_from_s = 0.0;
+  int esc_status = -1;  ///< -1: as --start-on-ground; 0 off; 1 on
   /// The scenario options of helix_experiment (sensing, rotor lag, mismatch, wind, faults,
   /// seed): the plant process applies them, so the SIL flies what the in-process run flies.
   sil::FlightSpec scenario{};
@@ -139,6 +163,7 @@ void usage() {
   std::puts("usage: plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]\n"
             "                  [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]\n"
             "                  [--invalid-state-after-s S] [--start-on-ground] [--sensor-fault-on-signal]\n"
+            "                  [--esc-status on|off] [--esc-status-from-s S]\n"
             "                  [scenario options]");
   std::fputs(sil::scenario_option_usage(), stdout);
 }
@@ -159,6 +184,11 @@ bool parse(int argc, char** argv, Options& o) {
       o.fd_state = v == "fd";
     } else if (name == "--invalid-state-after-s") {
       return to_double(v, o.invalid_state_after_s);
+    } else if (name == "--esc-status") {
+      if (v != "on" && v != "off") return false;
+      o.esc_status = v == "on" ? 1 : 0;
+    } else if (name == "--esc-status-from-s") {
+      return to_double(v, o.esc_status_from_s) && o.esc_status_from_s >= 0.0;
     } else if (name == "--start-on-ground") {
       o.start_on_ground = true;
     } else if (name == "--sensor-fault-on-signal") {
@@ -258,6 +288,7 @@ class PlantNode {
       const fc::VehicleState<double> truth = vehicle_.truth();
       tick_first_tid_ = state_tid_;
       publish_tick(true);
+      publish_esc_status();
 
       // 2. The command for it.
       bool got = false;
@@ -381,6 +412,36 @@ class PlantNode {
     if (bus_.send_batch(frames.data(), n) != n) ++state_send_failures_;
     ++states_sent_;
   }
+
+  // One ESC's uavcan.equipment.esc.Status when its 10 Hz slot is this tick (header comment).
+  void publish_esc_status() {
+    constexpr std::uint64_t kPeriodTicks = 100, kStaggerTicks = 25;
+    const bool on = options_.esc_status < 0 ? options_.start_on_ground : options_.esc_status == 1;
+    if (!on || static_cast<double>(ticks_) * kDt_s < options_.esc_status_from_s) return;
+    const std::uint64_t slot = ticks_ % kPeriodTicks;
+    if (slot % kStaggerTicks != 0U) return;
+    const auto esc = static_cast<std::size_t>(slot / kStaggerTicks);
+    const double speed_rad_s = vehicle_.plant().rotor_speeds().rotor_speed_rad_s[esc];
+    const double max_rad_s = vehicle_.plant().params().rotor_speed_max_rad_s;
+    fc::protocol::EscStatusMessage m;
+    m.error_count = static_cast<std::uint32_t>(std::min<std::uint64_t>(dec_.rejected() + esc_timeout_stops_, 0xFFFFFFFFU));
+    m.voltage_v = kEscNominalVoltage_V;
+    m.current_a = 0.0F;
+    m.temperature_k = kEscNominalTemperature_K;
+    m.rpm = static_cast<std::int32_t>(std::lround(speed_rad_s * 60.0 / (2.0 * std::numbers::pi)));
+    m.power_rating_pct = static_cast<std::uint8_t>(std::clamp(std::lround(100.0 * speed_rad_s / max_rad_s), 0L, 127L));
+    m.esc_index = static_cast<std::uint8_t>(esc);
+    std::array<CanFrame, fc::protocol::kEscStatusFrameCount> frames{};
+    const std::size_t n = fc::protocol::encode_esc_status(m, esc_status_tid_, fc::protocol::kPlantNodeId, frames);
+    esc_status_tid_ = fc::protocol::next_transfer_id(esc_status_tid_);  // one counter: one type from one node
+    if (bus_.send_batch(frames.data(), n) == n) {
+      ++esc_statuses_sent_;
+    } else {
+      ++esc_status_send_failures_;
+    }
+  }
+  static constexpr float kEscNominalVoltage_V = 14.8F;        // not modelled: a 4S battery's nominal
+  static constexpr float kEscNominalTemperature_K = 298.15F;  // not modelled: 25 degC
 
   // The datasheet white noise per 1 kHz sample, the diagonal RawIMU carries.
   fc::protocol::RawImuCovariance imu_covariance() const {
@@ -556,10 +617,14 @@ class PlantNode {
                  static_cast<unsigned long long>(dec_.negative_values));
     std::fprintf(f, " \"esc\": {\"curve\": \"linear: w = code * %.1f / 8191 rad/s, code < 0 -> 0\", \"command_timeout_ms\": %u,"
                  " \"timeout_stops\": %llu, \"resumes\": %llu, \"stopped_at_end\": %s, \"stop_flight_time_s\": %.3f,"
-                 " \"stop_after_last_command_ms\": %.1f},\n",
+                 " \"stop_after_last_command_ms\": %.1f, \"status_sent\": %llu, \"status_send_failures\": %llu,"
+                 " \"status_rate_hz_each\": 10, \"status_from_s\": %.3f,"
+                 " \"status_not_modelled\": \"voltage 14.8 V, current 0 A, temperature 298.15 K (fixed nominal)\"},\n",
                  static_cast<double>(scaling_.max_rotor_speed_rad_s), options_.command_timeout_ms,
                  static_cast<unsigned long long>(esc_timeout_stops_), static_cast<unsigned long long>(esc_resumes_),
-                 esc_stopped_ ? "true" : "false", esc_stop_flight_s_, esc_stop_after_last_command_ms_);
+                 esc_stopped_ ? "true" : "false", esc_stop_flight_s_, esc_stop_after_last_command_ms_,
+                 static_cast<unsigned long long>(esc_statuses_sent_), static_cast<unsigned long long>(esc_status_send_failures_),
+                 options_.esc_status_from_s);
     std::fprintf(f, " \"plant\": {\"rejected_commands\": %zu, \"clamped_commands\": %zu, \"final_z_m\": %.4f},\n",
                  vehicle_.plant().rejected_command_count(), vehicle_.plant().clamped_command_count(),
                  vehicle_.truth().position_m[2]);
@@ -607,6 +672,8 @@ class PlantNode {
 
   std::uint8_t state_tid_ = 0;
   std::uint8_t pose_tid_ = 0;
+  std::uint8_t esc_status_tid_ = 0;
+  std::uint64_t esc_statuses_sent_ = 0, esc_status_send_failures_ = 0;
   std::uint64_t poses_sent_ = 0, poses_with_invalid_fields_ = 0;
   std::uint8_t tick_first_tid_ = 0;
   std::uint64_t state_retransmissions_ = 0;

@@ -40,6 +40,7 @@ class ClosedLoop {
     health_.watchdog_reset_unacknowledged = false;
     health_.parameters_valid = true;
     health_.escs_reporting = true;
+    health_.esc_errors_steady = true;
   }
 
   fc::app::FlightModeOutput<T> tick(fc::app::FlightCommand<T> command = {}) {

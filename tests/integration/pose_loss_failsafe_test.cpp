@@ -47,6 +47,7 @@ class EstimatorLoop {
     health_.watchdog_reset_unacknowledged = false;
     health_.parameters_valid = true;
     health_.escs_reporting = true;
+    health_.esc_errors_steady = true;
   }
 
   static sil::VehicleScenario scenario(std::uint64_t seed, bool paper_disturbances) {

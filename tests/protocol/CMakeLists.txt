@@ -5,6 +5,7 @@ add_executable(protocol_tests
   bus_load_test.cpp
   dronecan_id_test.cpp
   dsdl_bits_test.cpp
+  esc_status_test.cpp
   get_node_info_test.cpp
   mocap_pose_test.cpp
   node_status_test.cpp

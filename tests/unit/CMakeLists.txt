@@ -47,6 +47,7 @@ gtest_discover_tests(estimation_tests)
 # Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
 # the long-flight reference phase.
 add_executable(flight_mode_tests
+  esc_health_test.cpp
   flight_mode_admission_test.cpp
   flight_mode_arming_test.cpp
   flight_mode_brake_test.cpp
@@ -107,6 +108,10 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
   target_link_libraries(parameter_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
   target_include_directories(parameter_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
   gtest_discover_tests(parameter_no_heap_test)
+  add_executable(esc_status_no_heap_test esc_status_no_heap_test.cpp)
+  target_link_libraries(esc_status_no_heap_test PRIVATE fc_core GTest::gtest_main fc_warnings)
+  target_include_directories(esc_status_no_heap_test PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(esc_status_no_heap_test)
 endif()
 
 # --- ICM-42688-P SPI driver (issue 8): boot, self-test and per-sample checks against a

@@ -96,6 +96,8 @@ TYPED_TEST(FlightModeArming, EachPreArmCheckRefusesWithItsReason) {
                     [](H& h) { h.health.parameters_valid = true; });
   expect_refused<T>(CommandResult::kEscsNotReporting, [](H& h) { h.health.escs_reporting = false; },
                     [](H& h) { h.health.escs_reporting = true; });
+  expect_refused<T>(CommandResult::kEscErrorsRising, [](H& h) { h.health.esc_errors_steady = false; },
+                    [](H& h) { h.health.esc_errors_steady = true; });
 }
 
 TYPED_TEST(FlightModeArming, StateAgeLimitIsInclusive) {

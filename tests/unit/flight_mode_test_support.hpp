@@ -20,6 +20,7 @@ inline HealthInputs healthy() {
   h.watchdog_reset_unacknowledged = false;
   h.parameters_valid = true;
   h.escs_reporting = true;
+  h.esc_errors_steady = true;
   return h;
 }
 

@@ -25,7 +25,7 @@ TEST(FlightStatusCode, EveryModeKindAndResultRoundTripsAndInvalidCodesAreRefused
   app::FlightStatusCode out;
   EXPECT_FALSE(app::unpack_flight_status(0x0008, out));  // mode 8
   EXPECT_FALSE(app::unpack_flight_status(0x0090, out));  // kind 9
-  EXPECT_FALSE(app::unpack_flight_status(0x1200, out));  // result 18
+  EXPECT_FALSE(app::unpack_flight_status(0x1300, out));  // result 19 (18: esc-errors-rising)
   EXPECT_EQ(app::node_health_of(app::FlightMode::kFailsafeDescent), NodeHealth::kError);
   EXPECT_EQ(app::node_health_of(app::FlightMode::kFailsafeHold), NodeHealth::kWarning);
   EXPECT_EQ(app::node_health_of(app::FlightMode::kHover), NodeHealth::kOk);

@@ -10,15 +10,23 @@
 // (flight_status_code.hpp) and the node repeats it at 1 Hz.
 //
 // Health inputs on Linux: no fault record, no crystal, no watchdog exist here, so those
-// checks pass by construction; ESCs: the SIL's plant sends no uavcan.equipment.esc.Status
-// yet, so "reporting" is assumed (stated in fc_node.json "health_assumed").
+// checks pass by construction (stated in fc_node.json "health_assumed"); the ESCs: from their
+// uavcan.equipment.esc.Status (offer_esc_status, esc_health_monitor.hpp), judged on the tick's
+// clock at every tick: arming is refused while one is not reporting or its error count rose.
+// In flight, a loss of ESC status is counted (fc_node.json "esc_status"), not a failsafe
+// (esc_health_monitor.hpp says why).
+// restart(): uavcan.protocol.RestartNode accepted (disarmed only): the flight application,
+// the command link, the ESC knowledge and the uptime start again as at boot; the records of
+// the run so far (answers, transitions, counters of fc_node.json) are kept.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 
 #include "firmware/app/controller_log_record.hpp"
+#include "firmware/app/esc_health_monitor.hpp"
 #include "firmware/app/flight_application.hpp"
 #include "firmware/app/flight_command_from_bus.hpp"
 #include "firmware/app/flight_status_code.hpp"
@@ -26,6 +34,7 @@
 #include "firmware/app/linux/node_scalar.hpp"
 #include "firmware/app/linux/state_input.hpp"
 #include "firmware/app/spsc_ring.hpp"
+#include "firmware/protocol/esc_status_receiver.hpp"
 #include "firmware/protocol/flight_command.hpp"
 #include "firmware/protocol/node_status.hpp"
 
@@ -50,9 +59,44 @@ class CommandedProgram {
     health_.crystal_running = true;
     health_.watchdog_reset_unacknowledged = false;
     health_.parameters_valid = ok;
-    health_.escs_reporting = true;
     return ok;
   }
+
+  /// A frame with esc.Status's data type: reassembled (refusals counted per reason); a
+  /// complete status updates the ESC monitor at `now_us` (the tick clock). False for a frame
+  /// of another type.
+  bool offer_esc_status(const protocol::CanFrame& frame, std::uint64_t receive_wall_us, std::uint64_t now_us) {
+    const protocol::CanIdFields id = protocol::decode_can_id(frame.id);
+    if (!frame.extended || !id.fits_29_bits || id.service_not_message || id.data_type_id != protocol::kEscStatusDataTypeId) {
+      return false;
+    }
+    protocol::EscStatusMessage m;
+    if (esc_receiver_.accept(frame, receive_wall_us, m)) esc_monitor_.on_status(m, now_us);
+    return true;
+  }
+
+  /// RestartNode accepted: everything a boot starts fresh (see the header); the caller then
+  /// configures the application again, as at boot.
+  void restart(std::uint64_t now_us) {
+    if (transitions_count_ < transitions_.size()) {
+      transitions_[transitions_count_++] = Transition{now_us, app_.machine().mode(), FlightMode::kDisarmed, "restart-node"};
+    }
+    // Rebuilt in place as at boot: it holds atomics (latest_value.hpp), so it has no assignment.
+    std::destroy_at(&app_);
+    std::construct_at(&app_);
+    receiver_ = protocol::FlightCommandReceiver{protocol::kFlightControllerNodeId, protocol::kGroundStationNodeId};
+    queue_head_ = queue_count_ = 0;
+    has_link_ = false;
+    link_time_us_ = 0;
+    status_ = FlightStatusCode{};
+    closed_loop_tick_ = 0;
+    esc_receiver_ = protocol::EscStatusReceiver{};
+    esc_monitor_ = EscHealthMonitor{};
+    esc_reporting_ = false;
+    uptime_origin_us_ = now_us;
+    ++restarts_;
+  }
+  std::uint32_t restarts() const { return restarts_; }
 
   /// A frame with the FlightCommand's data type: decoded (refusals counted per reason) and,
   /// if accepted, queued. Returns false for a frame of another type (not ours to judge).
@@ -112,6 +156,9 @@ class CommandedProgram {
     }
     mi.has_link = has_link_;
     mi.link_time_us = link_time_us_;
+    const EscHealth esc = esc_monitor_.evaluate(now_us);
+    health_.escs_reporting = esc.reporting;
+    health_.esc_errors_steady = esc.errors_steady;
     mi.health = health_;
     const FlightMode before = app_.machine().mode();
     const FlightModeCounters counters_before = app_.machine().counters();
@@ -130,6 +177,7 @@ class CommandedProgram {
     }
     if (r.mode.mode != before) note_transition(now_us, before, r.mode.mode, mi.command.kind, r.mode.command_result, counters_before);
     status_.mode = r.mode.mode;
+    note_esc_health(esc, r.mode.mode != FlightMode::kDisarmed, now_us);
     if (r.mode.drive == RotorDrive::kClosedLoop) {
       if (r.mode.start_flight) closed_loop_tick_ = 0;
       if (closed_loop_tick_ % position_divider_ == 0) {
@@ -157,7 +205,7 @@ class CommandedProgram {
   /// The NodeStatus this node sends at now_us (uptime on the tick's clock).
   protocol::NodeStatusMessage node_status(std::uint64_t now_us) const {
     protocol::NodeStatusMessage s;
-    s.uptime_s = static_cast<std::uint32_t>(now_us / 1'000'000U);
+    s.uptime_s = static_cast<std::uint32_t>((now_us > uptime_origin_us_ ? now_us - uptime_origin_us_ : 0U) / 1'000'000U);
     s.health = node_health_of(status_.mode);
     s.mode = protocol::NodeMode::kOperational;
     s.vendor_specific_status_code = pack_flight_status(status_);
@@ -180,8 +228,9 @@ class CommandedProgram {
                  app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms, heartbeats_, queue_overflows_,
                  c.time_reversals);
     (void)std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": false, \"crystal_running\": true,"
-                 " \"watchdog_reset_unacknowledged\": false, \"escs_reporting\": true,"
-                 " \"why\": \"no fault record, crystal or watchdog on Linux; the SIL plant sends no esc.Status\"},\n");
+                 " \"watchdog_reset_unacknowledged\": false,"
+                 " \"why\": \"no fault record, crystal or watchdog on Linux\"},\n");
+    write_esc_json(f);
     (void)std::fprintf(f, " \"command_results\": {");
     print_counts(f, c.command_results, [](std::size_t i) { return command_result_name(static_cast<CommandResult>(i)); });
     (void)std::fprintf(f, "},\n \"arm_refusals\": {");
@@ -232,6 +281,44 @@ class CommandedProgram {
 
   static const char* name(FlightMode m) { return flight_mode_name(m).data(); }  // the names are literals
 
+  /// In flight: each loss of the ESCs' reporting (reporting -> not) and the ticks flown without it.
+  void note_esc_health(const EscHealth& esc, bool armed, std::uint64_t now_us) {
+    if (armed && esc_reporting_ && !esc.reporting) {
+      if (esc_losses_in_flight_ == 0) first_esc_loss_in_flight_us_ = now_us;
+      ++esc_losses_in_flight_;
+    }
+    if (armed && !esc.reporting) ++armed_ticks_without_esc_status_;
+    esc_reporting_ = esc.reporting;
+  }
+
+  void write_esc_json(std::FILE* f) const {
+    const protocol::EscStatusReceiverCounters& c = esc_receiver_.counters();
+    const EscHealthConfig& k = esc_monitor_.config();
+    char first_loss[32] = "null";  // absent, not zero, when there was none
+    if (esc_losses_in_flight_ > 0) {
+      (void)std::snprintf(first_loss, sizeof first_loss, "%.3f", static_cast<double>(first_esc_loss_in_flight_us_) * 1e-6);
+    }
+    (void)std::fprintf(f, " \"esc_status\": {\"timeout_s\": %.3f, \"error_window_s\": %.3f, \"failsafe\": false,"
+                 " \"losses_in_flight\": %u, \"first_loss_in_flight_at_s\": %s, \"armed_ticks_without_status\": %llu,"
+                 " \"error_rises\": %u,"
+                 " \"error_count_resets\": %u, \"restarts\": %u,\n  \"per_esc\": [",
+                 static_cast<double>(k.status_timeout_us) * 1e-6, static_cast<double>(k.error_window_us) * 1e-6,
+                 esc_losses_in_flight_, first_loss, static_cast<unsigned long long>(armed_ticks_without_esc_status_),
+                 esc_monitor_.error_rises(), esc_monitor_.error_count_resets(), restarts_);
+    for (std::size_t i = 0; i < EscHealthMonitor::kEscs; ++i) {
+      (void)std::fprintf(f, "%s{\"statuses\": %u, \"error_count\": %u, \"rpm\": %d}", i ? ", " : "",
+                   esc_monitor_.statuses(i), esc_monitor_.error_count(i), esc_monitor_.rpm(i));
+    }
+    (void)std::fprintf(f, "],\n  \"frames\": {\"accepted\": %u, \"not_measured_values\": %u, \"not_extended\": %u,"
+                 " \"unknown_id\": %u, \"wrong_source_node\": %u, \"wrong_dlc\": %u, \"missing_start\": %u,"
+                 " \"wrong_toggle\": %u, \"missing_frame\": %u, \"malformed_transfer\": %u, \"transfer_timeout\": %u,"
+                 " \"bad_crc\": %u, \"duplicate_transfer_id\": %u, \"stale_transfer_id\": %u, \"unknown_esc_index\": %u,"
+                 " \"invalid_value\": %u}},\n",
+                 c.accepted, c.not_measured_values, c.not_extended, c.unknown_id, c.wrong_source_node, c.wrong_dlc,
+                 c.missing_start, c.wrong_toggle, c.missing_frame, c.malformed_transfer, c.transfer_timeout, c.bad_crc,
+                 c.duplicate_transfer_id, c.stale_transfer_id, c.unknown_esc_index, c.invalid_value);
+  }
+
   template <typename Counts, typename Name>
   static void print_counts(std::FILE* f, const Counts& counts, Name name_of) {
     bool first = true;
@@ -263,6 +350,12 @@ class CommandedProgram {
   FlightApplication<T> app_{};
   protocol::FlightCommandReceiver receiver_{protocol::kFlightControllerNodeId, protocol::kGroundStationNodeId};
   HealthInputs health_{};
+  protocol::EscStatusReceiver esc_receiver_{};
+  EscHealthMonitor esc_monitor_{};
+  bool esc_reporting_ = false;
+  std::uint32_t esc_losses_in_flight_ = 0, restarts_ = 0;
+  std::uint64_t armed_ticks_without_esc_status_ = 0, first_esc_loss_in_flight_us_ = 0;
+  std::uint64_t uptime_origin_us_ = 0;
   std::array<Pending, 8> queue_{};
   std::size_t queue_head_ = 0, queue_count_ = 0;
   std::uint32_t queue_overflows_ = 0, heartbeats_ = 0;

@@ -5,6 +5,13 @@
 //    (commanded_program.hpp); NodeStatus at 1 Hz and after each answer carries the mode;
 //  - paper-experiment: the paper's experiment as the SIL always flew it
 //    (paper_experiment_program.hpp), what ./tools/sim runs.
+// Commanded: the ESCs' uavcan.equipment.esc.Status from the vehicle node feeds the pre-arm
+// check (commanded_program.hpp); uavcan.protocol.RestartNode from the ground station is
+// answered (restart_node_service.hpp) and, accepted (disarmed only), restarts the node IN THE
+// PROCESS, between ticks, after the response went out: the flight application, its
+// parameters (from --param-store's file, as at boot; else the command line's configuration),
+// the command link, the ESC knowledge, NodeStatus's uptime and transfer IDs start again as at
+// boot. The process keeps running (no launcher needed, and fc_node.json keeps the whole run).
 // Commanded with --param-store: the parameters (fc_node_parameters.hpp) configure the flight
 // application and are served over param.GetSet / ExecuteOpcode between ticks.
 // The state comes in through one seam (state_input.hpp), a snapshot per tick taken from the
@@ -31,6 +38,7 @@
 #include "firmware/app/controller_log_record.hpp"
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/app/linux/commanded_program.hpp"
+#include "firmware/app/restart_node_service.hpp"
 #include "firmware/app/linux/controller_log_writer.hpp"
 #include "firmware/app/linux/fc_node_options.hpp"
 #include "firmware/app/linux/fc_node_parameters.hpp"
@@ -184,6 +192,8 @@ class FcNode {
       fc::protocol::CanFrame classic;
       if (commanded() && fc::protocol::to_classic(frames_[i], classic)) {
         if (commanded_.offer_frame(classic, timestamps_[i])) continue;
+        if (commanded_.offer_esc_status(classic, timestamps_[i], last_tick_us_)) continue;
+        if (offer_restart_request(classic)) continue;
         if (params_.enabled() && NodeParameters<T>::is_parameter_request(classic)) {
           answer_parameter_request(classic, timestamps_[i]);
           continue;
@@ -203,8 +213,34 @@ class FcNode {
         have_invalid_sample_ = true;
       }
     }
+    if (restart_pending_) restart_node();
     if (params_.pending_apply() && commanded_.mode() == FlightMode::kDisarmed) apply_parameters(ParameterApplyCause::kSet);
     return completed;
+  }
+
+  /// A RestartNode request to this node: answered at once (ok false while armed or with a
+  /// wrong magic); accepted, the restart follows once the batch is fed. False: not one.
+  bool offer_restart_request(const fc::protocol::CanFrame& frame) {
+    fc::protocol::CanFrame response;
+    const RestartDecision d = restart_service_.handle(frame, commanded_.mode() != FlightMode::kDisarmed, response);
+    if (d == RestartDecision::kNotMine) return false;
+    if ((d == RestartDecision::kRefused || d == RestartDecision::kAccepted) && !bus_.try_send(response)) {
+      ++restart_responses_not_sent_;
+    }
+    if (d == RestartDecision::kAccepted) restart_pending_ = true;
+    return true;
+  }
+  void restart_node() {
+    restart_pending_ = false;
+    commanded_.restart(last_tick_us_);
+    if (params_.enabled()) {
+      params_.load();
+      apply_parameters(ParameterApplyCause::kBoot);
+    } else {
+      commanded_.configure(boot_config_);
+    }
+    status_tid_ = 0;  // a booting node's transfer IDs start at 0; NodeStatus goes out on the next tick
+    status_sent_ = false;
   }
 
   // The parameter services (fc_node_parameter_requests.hpp), between ticks.
@@ -247,6 +283,10 @@ class FcNode {
   PaperExperimentProgram<T, kControllerLogCapacity> paper_{};
   CommandedProgram<T, kControllerLogCapacity, kModeLogCapacity> commanded_{};
   NodeParameters<T> params_{options_.param_store, &FcNode::is_armed, this};
+  RestartNodeService restart_service_{fc::protocol::kFlightControllerNodeId, kDefaultParameterClients};
+  bool restart_pending_ = false;
+  std::uint64_t restart_responses_not_sent_ = 0;
+  FlightControllerConfig<T> boot_config_{};  ///< without --param-store: what a restart configures again
   fc::SpscRing<fc::ControllerLogRecord<T>, kControllerLogCapacity> log_ring_{};
   fc::ControllerLogRecord<T> log_scratch_{};
   ControllerLogWriter log_writer_;

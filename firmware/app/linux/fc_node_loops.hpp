@@ -36,9 +36,9 @@ namespace fc::app::linux_node {
 template <typename T>
 int FcNode<T>::run() {
   // The state source's filters (the state, or the IMU and the pose), then the commanded
-  // program's: FlightCommand and GetNodeInfo requests.
+  // program's: FlightCommand, GetNodeInfo and RestartNode requests, the ESCs' esc.Status.
   std::array<fc::protocol::AcceptanceFilter,
-             StateSourceSelector<WireScalar<T>>::kMaxFilters + 2 + NodeParameters<T>::kFilterCount>
+             StateSourceSelector<WireScalar<T>>::kMaxFilters + 4 + NodeParameters<T>::kFilterCount>
       filters{};
   const auto state_filters = link_.filters();
   std::size_t filter_count = 0;
@@ -47,6 +47,9 @@ int FcNode<T>::run() {
     filters[filter_count++] = fc::protocol::kFlightControllerCommandRxFilter;
     filters[filter_count++] =
         fc::protocol::service_filter(fc::protocol::kGetNodeInfoServiceId, true, fc::protocol::kFlightControllerNodeId);
+    filters[filter_count++] =
+        fc::protocol::service_filter(fc::protocol::kRestartNodeServiceId, true, fc::protocol::kFlightControllerNodeId);
+    filters[filter_count++] = fc::protocol::kFlightControllerEscStatusRxFilter;
     if (params_.enabled()) {
       for (const auto& pf : NodeParameters<T>::filters()) filters[filter_count++] = pf;
     }
@@ -92,6 +95,7 @@ int FcNode<T>::run() {
   } else {
     configured = commanded() ? commanded_.configure(config) : paper_.configure(config);
   }
+  boot_config_ = config;
   configured = configured && link_.configured();
   if (!configured) {
     (void)std::fprintf(stderr, "fc_node: the flight %s rejected its configuration\n", commanded() ? "application" : "controller");

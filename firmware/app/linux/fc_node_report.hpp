@@ -55,6 +55,12 @@ bool FcNode<T>::write_json() {
     commanded_.write_json(f);
     (void)std::fprintf(f, " \"get_node_info\": {\"requests\": %llu, \"responses\": %llu},\n",
                  static_cast<unsigned long long>(info_requests_), static_cast<unsigned long long>(info_responses_));
+    const RestartNodeCounters& rc = restart_service_.counters();
+    (void)std::fprintf(f, " \"restart_node\": {\"restart\": \"in-process\", \"accepted\": %u, \"refused_armed\": %u,"
+                 " \"refused_bad_magic\": %u, \"unknown_source\": %u, \"malformed\": %u, \"responses_not_sent\": %llu,"
+                 " \"restarts\": %u},\n",
+                 rc.accepted, rc.refused_armed, rc.refused_bad_magic, rc.unknown_source, rc.malformed,
+                 static_cast<unsigned long long>(restart_responses_not_sent_), commanded_.restarts());
     if (params_.enabled()) {
       params_.write_json(f, options_.param_store, commanded_.controller_config(), commanded_.mode_config());
     }
