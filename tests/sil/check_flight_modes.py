@@ -217,5 +217,38 @@ if len(toggles) == 2 and fs and done:
           "state back at %.3f s, disarmed until the end (%.3f s), arms %s" % (t_back / 1000, max(mode_log) / 1000, fc.get("arms")))
 else:
     check("S: state loss", False, "toggles %s, transitions %s" % (toggles, fc.get("mode_transitions")))
+
+# ================================================================== flight E
+def check_esc_status_and_restart():
+    fc, plant, gs = load("e", "fc_node.json"), load("e", "plant_node.json"), load("e", "gs.json")
+    keys = ("e_gs", "e_plant", "e_fc")
+    check("E: every process exited 0", all(status.get(k) == 0 for k in keys), " ".join("%s=%s" % (k, status.get(k)) for k in keys))
+    ev = gs.get("events", [])
+    answers = [(e["step"], e["result"]) for e in ev if e.get("event") == "answer"]
+    restarts = [e["result"] for e in ev if e.get("event") == "restart"]
+    esc = fc.get("esc_status", {})
+    rn = fc.get("restart_node", {})
+    check("E: arm refused while the plant's ESCs send no esc.Status (reason shown on the bus), accepted once they do",
+          answers[:2] == [("arm", "escs-not-reporting"), ("arm", "accepted")]
+          and fc.get("arm_refusals", {}).get("escs-not-reporting") == 1, str(answers))
+    sent = plant.get("esc", {}).get("status_sent", 0)
+    per = esc.get("per_esc", [])
+    frames = esc.get("frames", {})
+    check("E: every ESC's status received, no frame refused", len(per) == 4 and all(p["statuses"] > 0 for p in per)
+          and frames.get("accepted", 0) > 0 and sum(v for k, v in frames.items() if k not in ("accepted", "not_measured_values")) == 0
+          and frames.get("accepted", 0) <= sent, "plant sent %s, fc_node %s" % (sent, esc))
+    check("E: RestartNode refused while armed and with a wrong magic, accepted disarmed (in-process restart)",
+          restarts == ["refused", "refused", "ok"] and rn.get("refused_armed") == 1 and rn.get("refused_bad_magic") == 1
+          and rn.get("accepted") == 1 and rn.get("restarts") == 1
+          and any(e.get("event") == "node-restarted" for e in ev)
+          and len(transitions(fc, cause="restart-node")) == 1, "ground tool %s; fc_node %s" % (restarts, rn))
+    apps = [a["cause"] for a in fc.get("parameters", {}).get("applications", [])]
+    vals = [e for e in ev if e.get("event") == "expect-value"]
+    check("E: the restart re-applied the parameters from the store as at boot (an unsaved set is gone)",
+          apps == ["boot", "set", "boot"] and len(vals) == 1 and vals[0]["ok"], "applications %s, %s" % (apps, vals))
+    check("E: after the restart the node arms on a command again (ESCs heard again), no ESC loss in flight",
+          answers[-2:] == [("arm", "accepted"), ("disarm", "accepted")] and esc.get("losses_in_flight") == 0,
+          "%s; losses %s" % (answers[-2:], esc.get("losses_in_flight")))
+check_esc_status_and_restart()
 print("%d passed, %d failed" % (passed, failed))
 sys.exit(1 if failed else 0)

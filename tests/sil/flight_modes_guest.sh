@@ -45,4 +45,15 @@ PLANT_PID=$p "$gs" --out "$out/s/gs.json" --script "$ROOT_DIR/tests/sil/flight_m
 echo "s_gs $?" >>"$out/guest_status"
 kill -TERM $p; wait $p; echo "s_plant $?" >>"$out/guest_status"
 wait $f; echo "s_fc $?" >>"$out/guest_status"
+
+# --- Flight E: the ESCs' esc.Status (silent for the first 2 s) and RestartNode.
+log "flight E: arm refused without esc.Status; RestartNode refused armed, accepted disarmed"
+mkdir -p "$out/e"
+"$fc" --duration 600 --param-store "$out/e/params.bin" --out "$out/e" & f=$!
+wait_bound 2 || log "fc_node did not bind"
+"$plant" --start-on-ground --esc-status-from-s 2 --duration 600 --log-every 0 --out "$out/e" & p=$!
+"$gs" --out "$out/e/gs.json" --script "$ROOT_DIR/tests/sil/flight_modes_esc_restart.gs" >"$out/e/gs.log"
+echo "e_gs $?" >>"$out/guest_status"
+kill -TERM $p; wait $p; echo "e_plant $?" >>"$out/guest_status"
+wait $f; echo "e_fc $?" >>"$out/guest_status"
 exit 0

@@ -7,7 +7,9 @@
 #     the PPC envelope and the tilt/lift limits, land, disarm on touchdown, no re-arm; arm,
 #     takeoff, kill in hover: rotors at 0 on the kill's tick; NodeStatus at 1 Hz with the mode;
 #   S (still air): state loss in hover -> the failsafe descent of docs/flight-modes.md §3,
-#     measured on the plant's truth; no re-arm when the state comes back.
+#     measured on the plant's truth; no re-arm when the state comes back;
+#   E: arm refused while the plant's ESCs send no esc.Status, RestartNode refused armed and
+#     with a wrong magic, accepted disarmed (fc_node restarts in process), armed again after.
 # Env: FC_SIL_BUILD (build with fc_node, plant_node, ground_station), FC_SIL_OUT.
 # Last line: "N passed, M failed"; exit status non-zero on failure.
 set -u -o pipefail
@@ -16,7 +18,7 @@ cd "$ROOT"
 BUILD=${FC_SIL_BUILD:-$ROOT/build/host-release}
 OUT=${FC_SIL_OUT:-$(mktemp -d /tmp/test_flight_modes.XXXXXX)}
 mkdir -p "$OUT"
-rm -rf "${OUT:?}"/{m,s} "$OUT/guest_status"
+rm -rf "${OUT:?}"/{m,s,e} "$OUT/guest_status"
 t0=$EPOCHREALTIME
 FC_VCAN_INFO=$OUT/vcan.json sil/vcan/with_vcan --timeout 500 -- "$ROOT/tests/sil/flight_modes_guest.sh" "$OUT" "$BUILD"
 boot_rc=$?

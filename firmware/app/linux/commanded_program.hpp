@@ -16,8 +16,9 @@
 // In flight, a loss of ESC status is counted (fc_node.json "esc_status"), not a failsafe
 // (esc_health_monitor.hpp says why).
 // restart(): uavcan.protocol.RestartNode accepted (disarmed only): the flight application,
-// the command link, the ESC knowledge and the uptime start again as at boot; the records of
-// the run so far (answers, transitions, counters of fc_node.json) are kept.
+// the command link, the ESC knowledge (per-ESC freshness and error counts) and the uptime
+// start again as at boot; the records of the whole process (answers, transitions, the mode
+// machine's counters summed over the restarts, the frame counters) stay in fc_node.json.
 #pragma once
 
 #include <array>
@@ -81,6 +82,8 @@ class CommandedProgram {
     if (transitions_count_ < transitions_.size()) {
       transitions_[transitions_count_++] = Transition{now_us, app_.machine().mode(), FlightMode::kDisarmed, "restart-node"};
     }
+    counters_before_restarts_ = total_counters();
+    flights_before_restarts_ += app_.flights_started();
     // Rebuilt in place as at boot: it holds atomics (latest_value.hpp), so it has no assignment.
     std::destroy_at(&app_);
     std::construct_at(&app_);
@@ -90,7 +93,6 @@ class CommandedProgram {
     link_time_us_ = 0;
     status_ = FlightStatusCode{};
     closed_loop_tick_ = 0;
-    esc_receiver_ = protocol::EscStatusReceiver{};
     esc_monitor_ = EscHealthMonitor{};
     esc_reporting_ = false;
     uptime_origin_us_ = now_us;
@@ -220,12 +222,12 @@ class CommandedProgram {
 
   /// fc_node.json's fields of this program (each line starts with " " and ends with ",\n").
   void write_json(std::FILE* f) const {
-    const FlightModeCounters& c = app_.machine().counters();
+    const FlightModeCounters c = total_counters();  // over every restart of the node
     (void)std::fprintf(f, " \"ticks\": %llu, \"closed_loop_ticks\": %llu, \"flights_started\": %u, \"final_mode\": \"%s\","
                  " \"kills\": %u, \"arms\": %u, \"heartbeats\": %u, \"command_queue_overflows\": %u,"
                  " \"time_reversals\": %u,\n",
                  static_cast<unsigned long long>(ticks_), static_cast<unsigned long long>(closed_loop_ticks_),
-                 app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms, heartbeats_, queue_overflows_,
+                 flights_before_restarts_ + app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms, heartbeats_, queue_overflows_,
                  c.time_reversals);
     (void)std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": false, \"crystal_running\": true,"
                  " \"watchdog_reset_unacknowledged\": false,"
@@ -280,6 +282,23 @@ class CommandedProgram {
   };
 
   static const char* name(FlightMode m) { return flight_mode_name(m).data(); }  // the names are literals
+
+  /// The mode machine's counters plus those of the runs before each restart.
+  FlightModeCounters total_counters() const {
+    FlightModeCounters t = counters_before_restarts_;
+    const FlightModeCounters& c = app_.machine().counters();
+    const auto add = [](auto& into, const auto& from) {
+      for (std::size_t i = 0; i < into.size(); ++i) into[i] += from[i];
+    };
+    add(t.command_results, c.command_results);
+    add(t.arm_refusals, c.arm_refusals);
+    add(t.auto_transitions, c.auto_transitions);
+    add(t.mode_entries, c.mode_entries);
+    t.kills += c.kills;
+    t.arms += c.arms;
+    t.time_reversals += c.time_reversals;
+    return t;
+  }
 
   /// In flight: each loss of the ESCs' reporting (reporting -> not) and the ticks flown without it.
   void note_esc_health(const EscHealth& esc, bool armed, std::uint64_t now_us) {
@@ -356,6 +375,8 @@ class CommandedProgram {
   std::uint32_t esc_losses_in_flight_ = 0, restarts_ = 0;
   std::uint64_t armed_ticks_without_esc_status_ = 0, first_esc_loss_in_flight_us_ = 0;
   std::uint64_t uptime_origin_us_ = 0;
+  FlightModeCounters counters_before_restarts_{};
+  std::uint32_t flights_before_restarts_ = 0;
   std::array<Pending, 8> queue_{};
   std::size_t queue_head_ = 0, queue_count_ = 0;
   std::uint32_t queue_overflows_ = 0, heartbeats_ = 0;
