@@ -15,6 +15,7 @@
 
 #include <cstdint>
 
+#include "firmware/protocol/esc_status.hpp"
 #include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/raw_imu.hpp"
@@ -158,6 +159,25 @@ constexpr double sil_estimator_average_load_pct(double data_bit_rate_bps) {
   const double share = kSilPoseRateHz * kSilTickUs * 1.0e-6;
   return (1.0 - share) * sil_estimator_tick_load_pct(data_bit_rate_bps, false) +
          share * sil_estimator_tick_load_pct(data_bit_rate_bps, true);
+}
+
+// --- uavcan.equipment.esc.Status from the four ESCs (esc_status.hpp) -------------------
+// 14 payload bytes + CRC: frames of DLC 8, 8 and 3 = 2 x 160 + (80 + 30) = 430 bit times per
+// transfer, each ESC at kSilEscStatusRateHz. Priority 26, below the loop's traffic: a status
+// frame never delays a RawCommand or a state frame except by non-preemptive blocking, at most
+// one frame (160 bit times) already on the bus when the tick's traffic starts.
+
+inline constexpr double kSilEscStatusRateHz = 10.0;  ///< per ESC (plant_node_main.cpp)
+
+constexpr std::uint32_t esc_status_transfer_worst_case_bits() {
+  return classic_transfer_worst_case_bits(static_cast<std::uint32_t>(kEscStatusPayloadBytes));
+}
+
+/// The four ESCs' average share of a 1 Mbit/s nominal rate, in percent (classic frames: the
+/// same on a classic bus and in the arbitration rate of a CAN FD bus).
+constexpr double sil_esc_status_average_load_pct() {
+  return static_cast<double>(kEscCount) * kSilEscStatusRateHz * static_cast<double>(esc_status_transfer_worst_case_bits()) /
+         kSilNominalBitRateBps * 100.0;
 }
 
 }  // namespace fc::protocol

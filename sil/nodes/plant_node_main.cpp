@@ -36,7 +36,8 @@
 // flight controller program does not read it, and its recordings and bus-load figures are the
 // paper configuration's traffic); --esc-status on|off overrides. 10 Hz: DroneCAN ESCs publish their status at a configured rate,
 // typically 10..50 Hz; the flight controller uses it for liveness and errors only, and 10 Hz
-// keeps the four ESCs' 12 frames per 100 ms at 0.19 % of the classic bus (docs/can-protocol.md).
+// keeps the four ESCs' 3-frame transfers at 1.72 % of a 1 Mbit/s bus on average
+// (docs/can-protocol.md "Bus load", bus_load.hpp).
 //   rpm: the simulated rotor speed (QuadrotorPlant::rotor_speeds, rad/s) x 60 / (2 pi);
 //   power_rating_pct: 100 x speed / the rotor's maximum speed (the demand as a share of the
 //     ESC's range; a model of the speed, not of electrical power);

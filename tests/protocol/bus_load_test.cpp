@@ -196,5 +196,18 @@ TEST(BusLoadSensors, ClassicTransfersOfRawImuAndMocapPose) {
   EXPECT_EQ(classic_transfer_worst_case_bits(7), 160U);
 }
 
+TEST(BusLoadEscStatus, FourEscsAtTenHertz) {
+  // 16 bytes (CRC + 14): frames of 7, 7 and 2 data bytes: 160 + 160 + (80 + 10 x 3) = 430.
+  EXPECT_EQ(classic_transfer_frame_count(static_cast<std::uint32_t>(kEscStatusPayloadBytes)), 3U);
+  EXPECT_EQ(esc_status_transfer_worst_case_bits(), 430U);
+  // 4 x 10 Hz x 430 bit times per second of 1 Mbit/s: 1.72 %.
+  EXPECT_NEAR(sil_esc_status_average_load_pct(), 1.72, 1e-12);
+  // Classic state, on average: 64 % + 1.72 % inside the 70 % budget.
+  EXPECT_LE(64.0 + sil_esc_status_average_load_pct(), 70.0);
+  // A tick's own traffic (640 bit times) behind one lower-priority status frame already on
+  // the bus (160): still inside the 1 ms tick.
+  EXPECT_LE(640U + extended_frame_worst_case_bits(8), 1000U);
+}
+
 }  // namespace
 }  // namespace fc::protocol
