@@ -51,5 +51,8 @@ refused "fc_node refuses --precision fixed on the estimator (no fixed-point esti
 refused "ground_station refuses a takeoff without its height" "$build/sil/nodes/ground_station" --run "arm; takeoff"
 refused "ground_station refuses an unknown step" "$build/sil/nodes/ground_station" --run "arm; frobnicate"
 refused "ground_station refuses an unknown result to expect" "$build/sil/nodes/ground_station" --run "arm; expect maybe"
+refused "ground_station refuses a restart with an unknown argument" "$build/sil/nodes/ground_station" --run "restart now"
+refused "plant_node refuses --esc-status maybe" "$build/sil/nodes/plant_node" --esc-status maybe --out "$work/o"
+refused "plant_node refuses a negative --esc-status-from-s" "$build/sil/nodes/plant_node" --esc-status-from-s -1 --out "$work/o"
 rm -rf "$work"
 exit $fail
