@@ -34,9 +34,11 @@
 // see the arm refused). On by default with --start-on-ground (the commanded flights, whose
 // pre-arm check needs it); off by default on the launch stand (the paper's experiment: its
 // flight controller program does not read it, and its recordings and bus-load figures are the
-// paper configuration's traffic); --esc-status on|off overrides. 10 Hz: DroneCAN ESCs publish their status at a configured rate,
-// typically 10..50 Hz; the flight controller uses it for liveness and errors only, and 10 Hz
-// keeps the four ESCs' 3-frame transfers at 1.72 % of a 1 Mbit/s bus on average
+// paper configuration's traffic); --esc-status on|off overrides. 10 Hz: a real DroneCAN ESC
+// publishes esc.Status at the rate its firmware is configured for (two on an ArduPilot
+// autopilot were reported at about 10 and 20 Hz, ArduPilot issue 15754; MAVLink's ESC_STATUS,
+// the same data, recommends about 10 Hz). The flight controller uses it for liveness and
+// errors only, and 10 Hz keeps the four ESCs' 3-frame transfers at 1.72 % of a 1 Mbit/s bus on average
 // (docs/can-protocol.md "Bus load", bus_load.hpp).
 //   rpm: the simulated rotor speed (QuadrotorPlant::rotor_speeds, rad/s) x 60 / (2 pi);
 //   power_rating_pct: 100 x speed / the rotor's maximum speed (the demand as a share of the
