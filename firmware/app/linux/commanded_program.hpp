@@ -99,6 +99,8 @@ class CommandedProgram {
     ++restarts_;
   }
   std::uint32_t restarts() const { return restarts_; }
+  std::uint32_t esc_losses_in_flight() const { return esc_losses_in_flight_; }
+  std::uint64_t armed_ticks_without_esc_status() const { return armed_ticks_without_esc_status_; }
 
   /// A frame with the FlightCommand's data type: decoded (refusals counted per reason) and,
   /// if accepted, queued. Returns false for a frame of another type (not ours to judge).
