@@ -89,6 +89,8 @@ struct FlightControllerConfig {
   // is the paper's behaviour, so paper() flies exactly as before.
   PpcLawForm ppc_form = PpcLawForm::kPaper;
   T ppc_barrier_lambda_max = T(0.866);
+  /// > 0: the barrier gain follows the error low-passed with this time constant (21.8).
+  T ppc_barrier_error_time_constant_s = T(0);
   PositionObserverFeed position_observer_feed = PositionObserverFeed::kSetpoint;
   AttitudeRateSource attitude_rate_source = AttitudeRateSource::kObserver;
   bool hdo_constant_mode = false;
@@ -148,6 +150,9 @@ FlightControllerConfig<T> FlightControllerConfig<T>::flight() {
   // Chosen on 40 realistic campaign draws (docs/derivation.md 21.4): a stiffer barrier or a
   // faster HDO holds more residual but tumbles more often with rotor lag beyond 25 ms.
   c.ppc_barrier_lambda_max = T(0.7071);  // beta_max = 2
+  // ppc_barrier_error_time_constant_s stays 0: a filtered barrier (0.1 or 0.2 s) moves the
+  // lag and mass breaking points to NDIC+HDO's but held the envelope in fewer of 200
+  // realistic draws (63 -> 56 on the noisy truth, 96 -> 88 on the estimate; derivation 21.8).
   c.hdo_pole_rad_s = T(6);
   // Attitude loop k_A1 = 2 q, k_A2 = q^2 at q = 4.5 rad/s (paper: 6): with 25-40 ms of rotor
   // lag the faster loop tumbled 45 of 200 realistic draws at q = 8, 13 at q = 6, 3 here.

@@ -111,8 +111,9 @@ typename FlightController<T>::ConfigureResult FlightController<T>::configure(con
   }
   const typename CompositeNdiPositionLaw<T>::Params ndi{c.position_k_p_1_s2, c.position_k_d_1_s, drag_over_mass};
   ndi_law_.configure(ndi);
-  ppc_law_.configure({ndi, c.envelope, c.ppc_form, c.ppc_barrier_lambda_max});
+  ppc_law_.configure({ndi, c.envelope, c.ppc_form, c.ppc_barrier_lambda_max, c.ppc_barrier_error_time_constant_s});
   if (!(c.ppc_barrier_lambda_max > T(0)) || !(c.ppc_barrier_lambda_max < T(0.99)) ||
+      !(c.ppc_barrier_error_time_constant_s >= T(0)) ||
       !(c.rotor_time_constant_s >= T(0)) || !(c.observer_max_step_s >= T(0)) || !(c.max_velocity_jump_m_s >= T(0)) ||
       !(c.max_position_jump_m >= T(0)) || c.gate_accept_after < 1 ||
       !(c.attitude_error_fusion_time_constant_s >= T(0))) {
@@ -160,7 +161,7 @@ void FlightController<T>::reset() {
   has_fused_attitude_error_ = false;
   velocity_sum_m_s_.setZero();
   velocity_samples_ = 0;
-  ppc_law_.reset_counters();
+  ppc_law_.reset();
 }
 
 template <typename T>

@@ -28,13 +28,14 @@ double expected_accel(double t, double e, double e_dot, double v, double a_ref, 
   return kDragOverMass * v - d_hat + a_ref - kKd * std::sqrt(beta) * e_dot - kKp * beta * e;
 }
 
-PpcPositionLaw<double> make_law() {
+PpcPositionLaw<double> make_law(double barrier_error_time_constant_s = 0.0) {
   PpcPositionLaw<double> law;
   typename PpcPositionLaw<double>::Params p;
   p.ndi = {Vec3<double>::Constant(kKp), Vec3<double>::Constant(kKd), kDragOverMass};
   for (auto& axis : p.envelope) axis = {kRho0, kRhoInf, kDecay};
   p.form = PpcLawForm::kBarrierGain;
   p.barrier_lambda_max = kLambdaMax;
+  p.barrier_error_time_constant_s = barrier_error_time_constant_s;
   law.configure(p);
   return law;
 }
@@ -120,6 +121,84 @@ TEST(BarrierGainLaw, HoldsTheResidualTheDerivationPredictsAndNoMore) {
       EXPECT_GT(std::abs(e), kRhoInf) << "beyond the bound it leaves, as derived";
     }
   }
+}
+
+// barrier_error_time_constant_s > 0 (docs/derivation.md 21.8): beta follows the error
+// low-passed by x_k = x_{k-1} + a (e_k - x_{k-1}), a = dt / (T_f + dt).
+constexpr double kFilterTimeConstant = 0.2;
+constexpr double kPositionPeriod = 0.005;
+
+TEST(BarrierGainLaw, FilteredBarrierStartsOnTheErrorAndHoldsAConstantResidualAsBefore) {
+  PpcPositionLaw<double> filtered = make_law(kFilterTimeConstant);
+  PpcPositionLaw<double> instantaneous = make_law();
+  const double t0 = 30.0;
+  const double e = 0.6 * rho(t0);
+  // The first update starts the filter on its error: no transient from zero.
+  const Vec3<double> first = filtered.update(input(t0, e, 0.1, 0.2, 0.3, 0.05));
+  const Vec3<double> want = instantaneous.update(input(t0, e, 0.1, 0.2, 0.3, 0.05));
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(first[i], want[i]);
+  // A step of the error to 0.3 rho: the filter's state is 0.6 rho + (0.3 - 0.6) rho (1 - (1 - a)^k).
+  const double a = kPositionPeriod / (kFilterTimeConstant + kPositionPeriod);
+  double t = t0;
+  for (int k = 1; k <= 2000; ++k) {
+    t += kPositionPeriod;
+    filtered.update(input(t, 0.5 * e, 0.0, 0.0, 0.0, 0.0));
+    const double expect_m = e + (0.5 * e - e) * (1.0 - std::pow(1.0 - a, k));
+    ASSERT_NEAR(filtered.barrier_error_m()[0], expect_m, 1e-12) << "step " << k;
+  }
+  // After 50 T_f of a constant error the law is the instantaneous one: the static residual
+  // bound delta < k_p beta_max rho_inf of 21.1 is unchanged.
+  const Vec3<double> settled = filtered.update(input(t + kPositionPeriod, 0.5 * e, 0.1, 0.2, 0.3, 0.05));
+  const Vec3<double> reference = instantaneous.update(input(t + kPositionPeriod, 0.5 * e, 0.1, 0.2, 0.3, 0.05));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(settled[i], reference[i], 1e-9 * (1.0 + std::abs(reference[i])));
+}
+
+TEST(BarrierGainLaw, FilteredBarrierDoesNotRaiseItsGainWithAnOscillation) {
+  // A zero-mean error at the 9 rad/s of the lag / mass breaking modes (21.8), amplitude
+  // 0.7 rho: the instantaneous law's gain reaches beta(0.7) = 1.96; the filtered one sees
+  // the amplitude times the filter's discrete gain |a / (1 - (1 - a) exp(-j w dt))|.
+  const double w = 9.0;
+  const double amplitude_over_rho = 0.7;
+  const double a = kPositionPeriod / (kFilterTimeConstant + kPositionPeriod);
+  const double re = 1.0 - (1.0 - a) * std::cos(w * kPositionPeriod);
+  const double im = (1.0 - a) * std::sin(w * kPositionPeriod);
+  const double filter_gain = a / std::sqrt(re * re + im * im);
+  const double lambda_bound = amplitude_over_rho * filter_gain;
+  PpcPositionLaw<double> filtered = make_law(kFilterTimeConstant);
+  PpcPositionLaw<double> instantaneous = make_law();
+  const double t0 = 60.0;  // rho = rho_inf
+  double max_beta_filtered = 0.0;
+  double max_beta_instantaneous = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = t0 + kPositionPeriod * k;
+    const double e = amplitude_over_rho * kRhoInf * std::sin(w * (t - t0));
+    filtered.update(input(t, e, 0.0, 0.0, 0.0, 0.0));
+    instantaneous.update(input(t, e, 0.0, 0.0, 0.0, 0.0));
+    if (k > 2000) {  // past the filter's start transient ((1 - a)^2000 ~ 1e-22)
+      max_beta_filtered = std::max(max_beta_filtered, filtered.last_barrier_gain()[0]);
+      max_beta_instantaneous = std::max(max_beta_instantaneous, instantaneous.last_barrier_gain()[0]);
+    }
+  }
+  EXPECT_NEAR(max_beta_instantaneous, 1.0 / (1.0 - amplitude_over_rho * amplitude_over_rho), 1e-3);
+  EXPECT_LE(max_beta_filtered, 1.0 / (1.0 - lambda_bound * lambda_bound) + 1e-9);
+  // The filter's gain at 9 rad/s is 0.49: beta - 1 falls from 0.96 to at most 0.13.
+  EXPECT_LT(max_beta_filtered - 1.0, 0.2 * (max_beta_instantaneous - 1.0));
+}
+
+TEST(BarrierGainLaw, FilteredBarrierIgnoresANonFiniteErrorAndResetRestartsIt) {
+  PpcPositionLaw<double> law = make_law(kFilterTimeConstant);
+  const double t0 = 30.0;
+  const double e = 0.5 * rho(t0);
+  law.update(input(t0, e, 0.0, 0.0, 0.0, 0.0));
+  law.update(input(t0 + kPositionPeriod, std::nan(""), 0.0, 0.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(law.barrier_error_m()[0], e);  // held, not poisoned
+  const Vec3<double> after = law.update(input(t0 + 2.0 * kPositionPeriod, e, 0.0, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(std::isfinite(after[0]));
+  EXPECT_DOUBLE_EQ(law.barrier_error_m()[0], e);
+  law.reset();
+  law.update(input(t0 + 3.0 * kPositionPeriod, -e, 0.0, 0.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(law.barrier_error_m()[0], -e);  // restarted on its error
+  EXPECT_EQ(law.clamp_count(), 0U);
 }
 
 }  // namespace

@@ -33,6 +33,11 @@ class PpcPositionLaw {
     PpcLawForm form = PpcLawForm::kPaper;
     /// kBarrierGain: |lambda| at which the gain stops growing (beta_max = 1/(1 - lambda_max^2)).
     T barrier_lambda_max = T(0.866);
+    /// kBarrierGain: > 0: beta is taken from the error low-passed with this time constant
+    /// (first order), not from the instantaneous error, so the gain rises against a slow
+    /// residual but not with an oscillation (docs/derivation.md 21.8). 0: the instantaneous
+    /// error (21.1).
+    T barrier_error_time_constant_s = T(0);
   };
 
   void configure(const Params& params) {
@@ -65,6 +70,16 @@ class PpcPositionLaw {
   /// beta of each axis at the last kBarrierGain update (1 at the centre of the envelope).
   const Vec3<T>& last_barrier_gain() const { return barrier_gain_; }
   void reset_counters() { clamp_count_ = 0; }
+  /// Counters and the barrier's error filter (the next update starts it on its error).
+  void reset() {
+    reset_counters();
+    filtered_error_m_.setZero();
+    filter_time_s_ = T(0);
+    filter_started_ = false;
+  }
+  /// The low-passed error beta was taken from at the last update (the error itself when
+  /// barrier_error_time_constant_s is 0).
+  const Vec3<T>& barrier_error_m() const { return filtered_error_m_; }
 
   const std::array<PrescribedPerformanceState<T>, 3>& last_transform() const { return last_; }
   std::uint32_t clamp_count() const { return clamp_count_; }
@@ -74,9 +89,10 @@ class PpcPositionLaw {
   Vec3<T> barrier_gain_update(const PositionLawInput<T>& in) {
     Vec3<T> a_u;
     const T lambda_max = params_.barrier_lambda_max;
+    update_barrier_error(in);
     for (int i = 0; i < 3; ++i) {
       const PerformanceEnvelopeAxis<T>& env = params_.envelope[static_cast<std::size_t>(i)];
-      const T lambda_raw = in.error_m[i] / env.rho_m(in.time_s);
+      const T lambda_raw = filtered_error_m_[i] / env.rho_m(in.time_s);
       // NaN compares false both ways: it lands on +lambda_max, so the gain stays finite.
       const T lambda = lambda_raw < lambda_max ? (lambda_raw > -lambda_max ? lambda_raw : -lambda_max) : lambda_max;
       if (!(math::abs(lambda_raw) < lambda_max)) ++clamp_count_;
@@ -89,7 +105,31 @@ class PpcPositionLaw {
     return a_u;
   }
 
+  /// First-order low-pass of e, backward Euler (stable for any step): x += dt/(T + dt) (e - x).
+  /// A non-finite error or a non-positive step leaves the filter where it was.
+  void update_barrier_error(const PositionLawInput<T>& in) {
+    const T tau = params_.barrier_error_time_constant_s;
+    if (!(tau > T(0))) {
+      filtered_error_m_ = in.error_m;
+      return;
+    }
+    if (!filter_started_) {
+      if (!math::all_finite(in.error_m)) return;
+      filtered_error_m_ = in.error_m;
+      filter_time_s_ = in.time_s;
+      filter_started_ = true;
+      return;
+    }
+    const T dt = in.time_s - filter_time_s_;
+    if (!(dt > T(0)) || !math::all_finite(in.error_m)) return;
+    filter_time_s_ = in.time_s;
+    filtered_error_m_ += (dt / (tau + dt)) * (in.error_m - filtered_error_m_);
+  }
+
   Params params_{};
+  Vec3<T> filtered_error_m_ = Vec3<T>::Zero();
+  T filter_time_s_ = T(0);
+  bool filter_started_ = false;
   Vec3<T> barrier_gain_ = Vec3<T>::Ones();
   CompositeNdiPositionLaw<T> fallback_{};
   std::array<PrescribedPerformanceState<T>, 3> last_{};
