@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Linear margins of one position axis under the flight configuration (docs/derivation.md 21.8).
 
-Usage: tools/barrier_loop_margins.py
+Usage: tools/barrier_loop_margins.py   (needs scipy: tools/bootstrap analysis)
 The axis: e'' = a, the law a_cmd = -d_hat - kp e - kd e' at 200 Hz (zero-order hold), the
 HDO with its constant mode (pole p = 6 rad/s, w = 0.3 pi, explicit Euler, fed a_cmd: the
 setpoint feed), and the actuator: on z the rotors' first-order lag tau; on x/y the command
