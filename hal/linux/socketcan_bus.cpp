@@ -240,18 +240,28 @@ std::size_t SocketCanBus::send_prepared(std::size_t count) {
     s.msgs[i].msg_hdr.msg_iovlen = 1;
   }
   std::size_t sent = 0;
+  bool network_down_retried = false;
   while (sent < count) {
     ++counters_.syscalls;
     const int n = ::sendmmsg(fd_, &s.msgs[sent], static_cast<unsigned>(count - sent), MSG_DONTWAIT);
     if (n > 0) {
       sent += static_cast<std::size_t>(n);
+      if (network_down_retried) ++counters_.network_down_reports;  // it was the report, not a down
+      network_down_retried = false;
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
+    // ENETDOWN: the interface is down, or was (the socket's one-time report, which the kernel
+    // hands to whichever call comes first): once more tells the two apart.
+    if (n < 0 && errno == ENETDOWN && !network_down_retried) {
+      network_down_retried = true;
+      continue;
+    }
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
       ++counters_.tx_would_block;
     } else {
       ++counters_.tx_errors;
+      if (n < 0 && errno == ENETDOWN) ++counters_.tx_network_down;
     }
     break;
   }
@@ -391,7 +401,23 @@ bool SocketCanBus::wait_readable(std::uint32_t timeout_us) {
     ++counters_.wait_timeouts;
     return false;
   }
+  // A pending error makes poll() return at once until it is taken.
+  if ((p.revents & POLLERR) != 0) take_socket_error();
   return (p.revents & POLLIN) != 0;
+}
+
+bool SocketCanBus::take_socket_error() {
+  if (fd_ < 0) return false;
+  int error = 0;
+  socklen_t length = sizeof(error);
+  ++counters_.syscalls;
+  if (::getsockopt(fd_, SOL_SOCKET, SO_ERROR, &error, &length) != 0 || error == 0) return false;
+  if (error == ENETDOWN) {
+    ++counters_.network_down_reports;
+  } else {
+    ++counters_.rx_errors;
+  }
+  return true;
 }
 
 std::size_t SocketCanBus::receive_into(CanAnyFrame* frames, std::uint64_t* timestamps_us, std::size_t max, int flags,
@@ -411,12 +437,20 @@ std::size_t SocketCanBus::receive_into(CanAnyFrame* frames, std::uint64_t* times
   }
   int n = -1;
   timespec probe{};
+  bool network_down_taken = false;
   for (;;) {
     probe.tv_sec = kElapsedProbeSeconds;
     probe.tv_nsec = 0;
     ++counters_.syscalls;
     n = ::recvmmsg(fd_, s.msgs.data(), static_cast<unsigned>(max), flags, elapsed_us != nullptr ? &probe : nullptr);
     if (n < 0 && errno == EINTR) continue;
+    // The one-time report that the interface went down comes before any queued frame, also
+    // after the interface is up again; the call proper (its frames, its wait) comes after it.
+    if (n < 0 && errno == ENETDOWN && !network_down_taken) {
+      network_down_taken = true;
+      ++counters_.network_down_reports;
+      continue;
+    }
     break;
   }
   if (n <= 0) {

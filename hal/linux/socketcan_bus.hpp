@@ -56,6 +56,12 @@ struct SocketCanCounters {
   std::uint64_t error_frames = 0;      ///< error frames received (not handed out)
   std::uint64_t tx_would_block = 0;    ///< sends refused (EAGAIN/ENOBUFS)
   std::uint64_t tx_errors = 0;         ///< other send errors
+  std::uint64_t tx_network_down = 0;   ///< of tx_errors: sends refused (ENETDOWN) because the interface is down
+  /// The kernel's one-time report that the interface went down (ip link set down: the socket's
+  /// pending error ENETDOWN), taken by a receive, take_socket_error() or a send that then went
+  /// out. The call that meets it tries again at once, so the report costs no frame and no wait;
+  /// it would otherwise fail the first send or receive after the interface is up again.
+  std::uint64_t network_down_reports = 0;
   std::uint64_t rx_errors = 0;         ///< receive errors other than EAGAIN / timeout
   std::uint64_t rx_kernel_drops = 0;   ///< SO_RXQ_OVFL: frames the socket queue lost
   std::uint64_t rx_unexpected_size = 0;  ///< reads of neither CAN_MTU nor CANFD_MTU bytes
@@ -124,8 +130,14 @@ class SocketCanBus {
   std::size_t receive_batch(fc::protocol::CanAnyFrame* frames, std::uint64_t* timestamps_us, std::size_t max);
   std::size_t receive_batch_wait(fc::protocol::CanAnyFrame* frames, std::uint64_t* timestamps_us, std::size_t max,
                                  std::uint32_t timeout_us);
-  /// poll() for readability; true when a frame is waiting.
+  /// poll() for readability; true when a frame is waiting. A pending socket error (POLLERR:
+  /// the interface went down) is taken (take_socket_error), so a caller's loop does not spin.
   bool wait_readable(std::uint32_t timeout_us);
+  /// Takes the socket's pending error (getsockopt SO_ERROR, which clears it): ENETDOWN is
+  /// counted in network_down_reports, any other in rx_errors. For a caller that polls the
+  /// descriptor itself: poll() reports POLLERR until the error is taken, by this or by the
+  /// next send or receive. Returns true when there was one.
+  bool take_socket_error();
 
   const SocketCanCounters& counters() const { return counters_; }
   /// Monotonic microseconds now (one counted system call).

@@ -413,6 +413,9 @@ int main(int argc, char** argv) {
       continue;
     }
     for (std::size_t i = 0; i < 2; ++i) {
+      // An interface taken down leaves a pending error that ppoll reports (POLLERR, without
+      // POLLIN) until it is taken: taken here, or the loop would spin while it is down.
+      if ((fds[i].revents & POLLERR) != 0) dirs[i]->in().take_socket_error();
       if ((fds[i].revents & POLLIN) == 0) continue;
       Direction& d = *dirs[i];
       const std::size_t n = d.in().receive_batch(frames.data(), stamps.data(), frames.size());
@@ -458,7 +461,17 @@ int main(int argc, char** argv) {
     write_counters(f, to_fc);
     std::fprintf(f, ",\n ");
     write_counters(f, to_plant);
-    std::fprintf(f, "}\n");
+    std::fprintf(f, ",\n \"interfaces\": {");
+    for (auto [bus, name] : {std::pair{&plant_bus, "plant"}, std::pair{&fc_bus, "fc"}}) {
+      const fc::hal::linux_host::SocketCanCounters& b = bus->counters();
+      std::fprintf(f, "%s\"%s\": {\"network_down_reports\": %llu, \"tx_network_down\": %llu, \"tx_errors\": %llu,"
+                   " \"tx_would_block\": %llu, \"rx_errors\": %llu, \"rx_kernel_drops\": %llu}",
+                   bus == &plant_bus ? "" : ", ", name, static_cast<unsigned long long>(b.network_down_reports),
+                   static_cast<unsigned long long>(b.tx_network_down), static_cast<unsigned long long>(b.tx_errors),
+                   static_cast<unsigned long long>(b.tx_would_block), static_cast<unsigned long long>(b.rx_errors),
+                   static_cast<unsigned long long>(b.rx_kernel_drops));
+    }
+    std::fprintf(f, "}}\n");
     std::fclose(f);
   }
   return 0;

@@ -578,10 +578,13 @@ class PlantNode {
       std::fprintf(f, "],\n");
     }
     std::fprintf(f, " \"bus\": {\"syscalls\": %llu, \"error_frames\": %llu, \"tx_would_block\": %llu, \"rx_kernel_drops\": %llu,"
-                 " \"rx_fd_dropped\": %llu, \"wait_timeouts\": %llu},\n",
+                 " \"rx_fd_dropped\": %llu, \"wait_timeouts\": %llu, \"tx_errors\": %llu, \"tx_network_down\": %llu,"
+                 " \"rx_errors\": %llu, \"network_down_reports\": %llu},\n",
                  static_cast<unsigned long long>(b.syscalls), static_cast<unsigned long long>(b.error_frames),
                  static_cast<unsigned long long>(b.tx_would_block), static_cast<unsigned long long>(b.rx_kernel_drops),
-                 static_cast<unsigned long long>(b.rx_fd_dropped), static_cast<unsigned long long>(b.wait_timeouts));
+                 static_cast<unsigned long long>(b.rx_fd_dropped), static_cast<unsigned long long>(b.wait_timeouts),
+                 static_cast<unsigned long long>(b.tx_errors), static_cast<unsigned long long>(b.tx_network_down),
+                 static_cast<unsigned long long>(b.rx_errors), static_cast<unsigned long long>(b.network_down_reports));
     std::fprintf(f, " \"syscalls\": %llu, \"syscalls_per_tick\": %.3f", static_cast<unsigned long long>(syscalls),
                  static_cast<double>(syscalls) / static_cast<double>(std::max<std::uint64_t>(ticks_, 1)));
     if (!options_.lockstep) {

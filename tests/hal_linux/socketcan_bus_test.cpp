@@ -49,6 +49,8 @@ using fc::protocol::CanFrame;
 constexpr const char* kInterface = "vcan0";
 /// A classic-only vcan (MTU 16) that run_in_vcan.sh creates inside user-mode Linux.
 constexpr const char* kClassicOnlyInterface = "fcvcan16";
+/// A vcan of its own for the down/up test (run_in_vcan.sh creates it inside user-mode Linux).
+constexpr const char* kDownUpInterface = "fcvcandown";
 /// How long a test waits for frames that must arrive (generous: the machine is shared).
 constexpr std::uint64_t kArrivalDeadlineUs = 5'000'000;
 constexpr std::uint32_t kPollUs = 100'000;
@@ -947,6 +949,100 @@ TEST_F(SocketCanBusTest, OpenWithFdFramesFailsOnAClassicOnlyInterface) {
   // Classic frames on it are fine.
   o.fd_frames = false;
   EXPECT_TRUE(bus.open(o)) << bus.last_error();
+}
+
+// --- Interface taken down and up (ip link set down / up) ------------------------------------
+
+/// Sets `name` up or down (SIOCSIFFLAGS, as ip link set does); errno on failure, else 0.
+int set_interface_up(const char* name, bool up) {
+  const int s = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (s < 0) return errno;
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, name, IFNAMSIZ - 1);
+  int err = ::ioctl(s, SIOCGIFFLAGS, &ifr) == 0 ? 0 : errno;
+  if (err == 0) {
+    ifr.ifr_flags = static_cast<short>(up ? (ifr.ifr_flags | IFF_UP) : (ifr.ifr_flags & ~IFF_UP));
+    err = ::ioctl(s, SIOCSIFFLAGS, &ifr) == 0 ? 0 : errno;
+  }
+  ::close(s);
+  return err;
+}
+
+// vcan has no error counters and never goes bus-off; an interface taken down is the closest it
+// gets. While it is down every send is refused (counted tx_network_down, never would-block),
+// each socket gets one ENETDOWN report (taken and counted, not handed out as a lost wait or a
+// lost frame, also when first met after the interface is up again), poll() does not keep
+// returning on it, and once it is up the same sockets carry frames again.
+TEST_F(SocketCanBusTest, InterfaceTakenDownAndUpIsCountedAndTheSocketsCarryOn) {
+  if (::if_nametoindex(kDownUpInterface) == 0) {
+    GTEST_SKIP() << "no " << kDownUpInterface << ": tests/hal_linux/run_in_vcan.sh creates it inside user-mode Linux";
+  }
+  SocketCanOptions o = options();
+  o.interface_name = kDownUpInterface;
+  auto tx = open_bus(o);          // sends while down, then after
+  auto rx_poll = open_bus(o);     // waits with wait_readable while down
+  auto rx_wait = open_bus(o);     // waits with receive_batch_wait while down
+  auto idle = open_bus(o);        // does nothing while down: meets the report after the up
+  ASSERT_TRUE(tx->is_open() && rx_poll->is_open() && rx_wait->is_open() && idle->is_open());
+  struct UpAgain {
+    ~UpAgain() { (void)set_interface_up(kDownUpInterface, true); }
+  } up_again;
+  const int err = set_interface_up(kDownUpInterface, false);
+  if (err == EPERM) GTEST_SKIP() << "not allowed to take " << kDownUpInterface << " down";
+  ASSERT_EQ(err, 0) << std::strerror(err);
+
+  const CanFrame f = classic(0x1000AA01U, true, 3, 7);
+  EXPECT_FALSE(tx->try_send(f));
+  EXPECT_FALSE(tx->try_send(f));
+  EXPECT_EQ(tx->counters().frames_tx, 0U);
+  EXPECT_EQ(tx->counters().tx_network_down, 2U);
+  EXPECT_EQ(tx->counters().tx_errors, 2U);
+  EXPECT_EQ(tx->counters().tx_would_block, 0U);
+  EXPECT_EQ(tx->error_counters().transmit_rejections, 2U);
+
+  // poll() sees the pending error at once; wait_readable takes it and the next wait waits.
+  EXPECT_FALSE(rx_poll->wait_readable(kPollUs));
+  EXPECT_EQ(rx_poll->counters().network_down_reports, 1U);
+  EXPECT_EQ(rx_poll->counters().rx_errors, 0U);
+  constexpr std::uint32_t kQuietUs = 50'000;
+  std::uint64_t t0 = now_us();
+  EXPECT_FALSE(rx_poll->wait_readable(kQuietUs));
+  EXPECT_GE(now_us() - t0, kQuietUs - 1'000U) << "poll() returned early: the error was not taken";
+  EXPECT_EQ(rx_poll->counters().wait_timeouts, 1U);
+
+  // A wait meets the report first, takes it and waits its whole time.
+  std::array<CanFrame, 4> got{};
+  std::array<std::uint64_t, 4> ts{};
+  t0 = now_us();
+  EXPECT_EQ(rx_wait->receive_batch_wait(got.data(), ts.data(), got.size(), kQuietUs), 0U);
+  EXPECT_GE(now_us() - t0, kQuietUs - 1'000U) << "the wait ended on the report";
+  EXPECT_EQ(rx_wait->counters().network_down_reports, 1U);
+  EXPECT_EQ(rx_wait->counters().rx_errors, 0U);
+  EXPECT_EQ(rx_wait->counters().wait_timeouts, 1U);
+
+  ASSERT_EQ(set_interface_up(kDownUpInterface, true), 0);
+  // The socket that slept through it: its first send after the up meets the stale report,
+  // tries again and sends.
+  const CanFrame g = classic(0x1000AA02U, true, 2, 9);
+  EXPECT_TRUE(idle->try_send(g));
+  EXPECT_EQ(idle->counters().frames_tx, 1U);
+  EXPECT_EQ(idle->counters().network_down_reports, 1U);
+  EXPECT_EQ(idle->counters().tx_errors, 0U);
+  ASSERT_TRUE(tx->try_send(f));
+  EXPECT_EQ(tx->counters().frames_tx, 1U);
+  for (SocketCanBus* rx : {rx_poll.get(), rx_wait.get()}) {
+    const std::vector<CanFrame> after = receive_n<CanFrame>(*rx, 2);
+    ASSERT_EQ(after.size(), 2U);
+    expect_same(after[0], g, 0);
+    expect_same(after[1], f, 1);
+    EXPECT_EQ(rx->counters().network_down_reports, 1U);
+    EXPECT_EQ(rx->counters().rx_errors, 0U);
+  }
+  // The idle socket's receive side: the report was taken by its send, so nothing is left.
+  const std::vector<CanFrame> idle_got = receive_n<CanFrame>(*idle, 1);
+  ASSERT_EQ(idle_got.size(), 1U);
+  expect_same(idle_got[0], f, 0);
+  EXPECT_EQ(idle->counters().rx_errors, 0U);
 }
 
 }  // namespace

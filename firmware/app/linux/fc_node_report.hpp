@@ -74,12 +74,13 @@ bool FcNode<T>::write_json() {
   link_.write_rejected_json(f);
   (void)std::fprintf(f, ",\n");
   (void)std::fprintf(f, " \"bus\": {\"syscalls\": %llu, \"error_frames\": %llu, \"tx_would_block\": %llu, \"tx_errors\": %llu,"
-               " \"rx_errors\": %llu, \"rx_kernel_drops\": %llu, \"rx_fd_dropped\": %llu, \"tx_invalid\": %llu,"
+               " \"tx_network_down\": %llu, \"network_down_reports\": %llu, \"rx_errors\": %llu, \"rx_kernel_drops\": %llu, \"rx_fd_dropped\": %llu, \"tx_invalid\": %llu,"
                " \"rtr_frames\": %llu, \"wait_timeouts\": %llu,"
                " \"state\": %u, \"commands_not_sent\": %llu, \"encode_nan\": %llu, \"encode_clamped\": %llu,"
                " \"can_core_rx_frames\": %lld, \"kernel_filtered_frames_estimate\": %lld},\n",
                static_cast<unsigned long long>(b.syscalls), static_cast<unsigned long long>(b.error_frames),
                static_cast<unsigned long long>(b.tx_would_block), static_cast<unsigned long long>(b.tx_errors),
+               static_cast<unsigned long long>(b.tx_network_down), static_cast<unsigned long long>(b.network_down_reports),
                static_cast<unsigned long long>(b.rx_errors), static_cast<unsigned long long>(b.rx_kernel_drops),
                static_cast<unsigned long long>(b.rx_fd_dropped), static_cast<unsigned long long>(b.tx_invalid),
                static_cast<unsigned long long>(b.rtr_frames), static_cast<unsigned long long>(b.wait_timeouts),
