@@ -10,6 +10,11 @@ state (plant_summary.json): max |e| in 18-22 s, envelope violations, finite; the
 latency when the arming machine failed safe. "bounds held": every axis below 10 mm in
 18-22 s, no envelope violation, finite. Lockstep rows are also compared with the row named
 "direct" (no bridge): "identical" when every window and RMS error is equal to 1e-12 m.
+
+Rows with guest actions (an interface taken down and up, a node killed and restarted: '@' words
+of fault_guest.sh) go into a second table: what the action did and when (actions.txt), what
+each node counted on its socket (ENETDOWN refusals and reports), the failsafe and the ESC
+timeout, and what the restarted node did (NAME/restarted/).
 """
 import json
 import os
@@ -33,7 +38,8 @@ def rows_of(path):
         if not parts or parts[0].startswith("#"):
             continue
         out.append({"name": parts[0], "mode": parts[1], "duration_s": float(parts[2]), "state_format": parts[3],
-                    "bridge_args": " ".join(parts[4:])})
+                    "bridge_args": " ".join(w for w in parts[4:] if not w.startswith("@")),
+                    "actions": [w for w in parts[4:] if w.startswith("@")]})
     return out
 
 
@@ -97,6 +103,101 @@ def measure(out, row):
     return r
 
 
+LIFE_HEADER = ["| fault | mode | what was done (wall s after both nodes ran) | flight controller did | plant did |"
+               " failsafe | ESC timeout | after the up / the restart | max \\|e\\| 18-22 s (mm) x/y/z, violations | wall s |",
+               "|---|---|---|---|---|---|---|---|---|---|"]
+
+
+def actions_of(d):
+    out = []
+    try:
+        for line in open(os.path.join(d, "actions.txt")):
+            t, what = line.split(None, 1)
+            out.append((float(t), what.strip()))
+    except (OSError, ValueError):
+        pass
+    return out
+
+
+def bus_counts(bus):
+    keys = ("tx_network_down", "network_down_reports", "tx_errors", "rx_errors", "tx_would_block")
+    return {k: bus.get(k) for k in keys if bus.get(k)}
+
+
+def lifecycle(out, row):
+    """One row of the second table (see the module's doc)."""
+    d = os.path.join(out, row["name"])
+    fc, plant = load(d, "fc_node.json"), load(d, "plant_node.json")
+    fc2, plant2 = load(d, "restarted", "fc_node.json"), load(d, "restarted", "plant_node.json")
+    bridge = load(d, "bridge.json")
+    run = (load(d, "plant_summary.json").get("runs") or [{}])[0]
+    acts = "; ".join("%s at %.2f" % (w, t) for t, w in actions_of(d)
+                     if not w.startswith("ip ") and not w.startswith("both nodes")) or "no action recorded"
+    if bridge:
+        b = {k: v.get("send_failures") for k, v in bridge.items() if k in ("to_fc", "to_plant") and v.get("send_failures")}
+        acts += "; bridge send failures %s" % fmt_counts(b) if b else ""
+        ifs = {k: bus_counts(v) for k, v in bridge.get("interfaces", {}).items() if bus_counts(v)}
+        if ifs:
+            acts += "; bridge sockets: " + "; ".join("%s %s" % (k, fmt_counts(v)) for k, v in ifs.items())
+
+    def fc_text(f):
+        if not f:
+            return "killed (SIGKILL: no report)"
+        a = f.get("arming", {})
+        items = {"ended by": f.get("ended_by"), "arms": a.get("arms"), "failsafes": a.get("failsafes"),
+                 "rearms": a.get("rearms"), "final": a.get("final_state")}
+        items.update(bus_counts(f.get("bus", {})))
+        items.update(nonzero(f.get("rejected")))
+        if f.get("bus", {}).get("commands_not_sent"):
+            items["commands not sent"] = f["bus"]["commands_not_sent"]
+        return fmt_counts({k: v for k, v in items.items() if v is not None})
+
+    def plant_text(p):
+        if not p:
+            return "killed (SIGKILL: no report)"
+        items = {"ended by": p.get("ended_by"), "state retransmissions": p.get("state_retransmissions"),
+                 "state send failures": p.get("state_send_failures"), "late": p.get("commands", {}).get("late"),
+                 "wait timeouts": p.get("commands", {}).get("wait_timeouts"), "flight s": p.get("flight_s"),
+                 "final z m": p.get("plant", {}).get("final_z_m")}
+        items.update(bus_counts(p.get("bus", {})))
+        return fmt_counts({k: v for k, v in items.items() if v not in (None, 0)})
+
+    def failsafe_text(f):
+        a = f.get("arming", {}) if f else {}
+        if not a.get("failsafes"):
+            return "-"
+        at = [t["at_s"] for t in f.get("arming_transitions", []) if t.get("to") == "failsafe"]
+        return "at %s s (fc clock); %.1f ms after the last valid state (check before: %.1f ms)" % (
+            ", ".join("%.2f" % t for t in at), a.get("failsafe_latency_ms"), a.get("failsafe_previous_check_age_ms"))
+
+    def esc_text(p):
+        e = p.get("esc", {}) if p else {}
+        if not e.get("timeout_stops"):
+            return "-"
+        return "%d stop(s), %.0f ms after the last command (flight time %.3f s), resumes %d" % (
+            e["timeout_stops"], e.get("stop_after_last_command_ms", -1), e.get("stop_flight_time_s", -1), e.get("resumes", 0))
+
+    after = []
+    if fc2:
+        a = fc2.get("arming", {})
+        after.append("restarted fc_node: %s; %s" % (fc_text(fc2), "armed %.2f s after its start, flights started %s" % (
+            a["first_arm_after_start_s"], fc2.get("flights_started")) if a.get("arms") else "never armed"))
+    if plant2:
+        after.append("restarted plant: %s, %s; %s" % (plant_text(plant2), "held on the stand %d ticks" % plant2.get("hold_ticks", 0),
+                                                     esc_text(plant2)))
+    run2 = (load(d, "restarted", "plant_summary.json").get("runs") or [{}])[0]
+    use = run if run else run2
+    w = use.get("max_abs_err_window_m")
+    err = ("/".join("%.3f" % (1e3 * e) for e in w) if w else "not reached") + ", %s" % use.get("envelope_violations") \
+        if use else "no plant summary"
+    if not run and run2:
+        err += " (restarted plant's flight)"
+    wall = (plant or plant2).get("wall_s") or 0
+    return "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f |" % (
+        row["name"], row["mode"], acts, fc_text(fc), plant_text(plant), failsafe_text(fc or fc2),
+        esc_text(plant or plant2), "; ".join(after) or "-", err, wall)
+
+
 def fmt_counts(d):
     return ", ".join("%s %s" % (k, v) for k, v in d.items()) if d else "-"
 
@@ -116,6 +217,8 @@ def main():
     lines = ["| fault | mode | bridge did | flight controller did | plant did | max \\|e\\| 18-22 s (mm) x/y/z | envelope violations | bounds held | failsafe | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        if r["actions"]:
+            continue
         if not r.get("flew"):
             lines.append("| %s | %s | did not fly | | | | | | | |" % (r["name"], r["mode"]))
             continue
@@ -148,6 +251,9 @@ def main():
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f |" % (
             r["name"], r["mode"], bridge, fcd, pd, err, r["envelope_violations"], held, fs, r["wall_s"] or 0))
     text = "\n".join(lines) + "\n"
+    life = [lifecycle(out, r) for r in rows if r["actions"]]
+    if life:
+        text += "\n" + "\n".join(LIFE_HEADER + life) + "\n"
     with open(os.path.join(out, "fault_table.md"), "w") as f:
         f.write(text)
     sys.stdout.write(text)

@@ -308,6 +308,13 @@ class PlantNode {
       }
       ++ticks_;
       state_tid_ = fc::protocol::next_transfer_id(state_tid_);
+      // The controller gone while the vehicle is still on the launch stand (its stop commands
+      // had come, then none): the same end as in flight below, or a real-time run would wait
+      // for a release forever (its clock stands still on the stand).
+      if (held_ && esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + kLinkLostExitTicks) {
+        ended_by_ = "command-timeout";
+        break;
+      }
       if (held_) continue;
 
       // 4. Metrics and log of flight tick k (true state, the command applied from now).
