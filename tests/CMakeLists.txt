@@ -90,3 +90,10 @@ set_tests_properties(sil_estimator PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
 add_test(NAME sil_fault_bridge COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_fault_bridge.sh)
 set_tests_properties(sil_fault_bridge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/fault_bridge_test")
+
+# The commanded flight controller killed in hover and restarted, in one boot (needs
+# tools/bootstrap sil; docs/reliability.md): it comes up disarmed and stays disarmed (no silent
+# re-arm), the vehicle comes down to the ground and stays there. About 30-40 s here.
+add_test(NAME sil_node_restart COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_node_restart.sh)
+set_tests_properties(sil_node_restart PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/node_restart_test")

@@ -194,7 +194,8 @@ def lifecycle(out, row):
         err += " (restarted plant's flight)"
     wall = (plant or plant2).get("wall_s") or 0
     return "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f |" % (
-        row["name"], row["mode"], acts, fc_text(fc), plant_text(plant), failsafe_text(fc or fc2),
+        row["name"], row["mode"], acts, fc_text(fc), plant_text(plant),
+        failsafe_text(fc) if fc else ("restarted fc_node: " + failsafe_text(fc2) if fc2 else "-"),
         esc_text(plant or plant2), "; ".join(after) or "-", err, wall)
 
 

@@ -4,7 +4,7 @@
 //   plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]
 //              [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]
 //              [--invalid-state-after-s S]   (sensor fault: NaN position from flight time S on)
-//              [--start-on-ground] [--sensor-fault-on-signal]
+//              [--start-on-ground] [--sensor-fault-on-signal] [--link-lost-exit-s S]
 //              [--state-source truth|estimator]   (with the other scenario options)
 //
 // --state-source estimator: instead of the state, the plant publishes its sensors as the
@@ -119,11 +119,14 @@ constexpr int kStateRetransmissions = 12;
 static_assert(kStateRetransmissions + 1 <= fc::protocol::kMaxForwardTransferIdDistance);
 constexpr std::uint32_t kCommandWaitAfterMissUs = 5'000;
 constexpr std::uint64_t kStartupWaitTicks = 6000;      // no command ever: 6000 x 5 ms = 30 s
-constexpr std::uint64_t kLinkLostExitTicks = 500;      // after the ESC timeout, fly on 0.5 s, then stop
+constexpr std::uint64_t kLinkLostExitTicks = 500;      // after the ESC timeout, fly on 0.5 s, then stop (default)
 
 struct Options : fc::hal::linux_host::SilNodeOptions {
   int log_every = 5;
   std::uint32_t command_timeout_ms = 50;
+  /// After the ESC timeout, how long the plant flies on without a command before it ends its
+  /// run (a controller restarted mid-flight must find it still running).
+  std::uint64_t link_lost_exit_ticks = kLinkLostExitTicks;
   bool fd_state = true;
   /// Sensor fault injection: from this flight time on, every state is sent with a NaN
   /// position (the encoder marks it invalid; the receiver must drop it). < 0: never.
@@ -139,6 +142,7 @@ void usage() {
   std::puts("usage: plant_node [--interface vcan0] [--mode lockstep|realtime] [--duration S] [--out DIR]\n"
             "                  [--log-every TICKS] [--command-timeout-ms MS] [--state-format fd|classic]\n"
             "                  [--invalid-state-after-s S] [--start-on-ground] [--sensor-fault-on-signal]\n"
+            "                  [--link-lost-exit-s S]   (after the ESC timeout, run on S s without commands; 0.5)\n"
             "                  [scenario options]");
   std::fputs(sil::scenario_option_usage(), stdout);
 }
@@ -163,6 +167,9 @@ bool parse(int argc, char** argv, Options& o) {
       o.start_on_ground = true;
     } else if (name == "--sensor-fault-on-signal") {
       o.sensor_fault_on_signal = true;
+    } else if (name == "--link-lost-exit-s") {
+      if (!to_long(v, 0, 3600, n)) return false;
+      o.link_lost_exit_ticks = static_cast<std::uint64_t>(n) * 1000U;
     } else if (name == "--command-timeout-ms") {
       if (!to_long(v, 1, 60'000, n)) return false;
       o.command_timeout_ms = static_cast<std::uint32_t>(n);
@@ -231,6 +238,7 @@ class PlantNode {
                        sil::FlightLog::Columns::kTruthOnly);
     flight_ticks_ = static_cast<std::uint64_t>(std::llround(options_.duration_s / kDt_s));
     command_timeout_ticks_ = options_.command_timeout_ms;  // 1 tick = 1 ms
+    link_lost_exit_ticks_ = options_.link_lost_exit_ticks;
 
     fc::hal::linux_host::TimerfdTick timer;
     if (!options_.lockstep && !timer.start(1000)) {
@@ -311,7 +319,7 @@ class PlantNode {
       // The controller gone while the vehicle is still on the launch stand (its stop commands
       // had come, then none): the same end as in flight below, or a real-time run would wait
       // for a release forever (its clock stands still on the stand).
-      if (held_ && esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + kLinkLostExitTicks) {
+      if (held_ && esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + link_lost_exit_ticks_) {
         ended_by_ = "command-timeout";
         break;
       }
@@ -334,7 +342,7 @@ class PlantNode {
         ended_by_ = "terminated";
         break;
       }
-      if (esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + kLinkLostExitTicks) {
+      if (esc_stopped_ && ticks_ - last_command_tick_ > command_timeout_ticks_ + link_lost_exit_ticks_) {
         ended_by_ = "command-timeout";
         break;
       }
@@ -626,6 +634,7 @@ class PlantNode {
   std::size_t fault_toggle_count_ = 0;
   std::uint64_t ticks_ = 0, flight_tick_ = 0, flight_ticks_ = 0, release_tick_ = 0, last_command_tick_ = 0;
   std::uint64_t command_timeout_ticks_ = 50;
+  std::uint64_t link_lost_exit_ticks_ = kLinkLostExitTicks;
   std::uint64_t consecutive_misses_ = 0;
   std::uint64_t states_sent_ = 0, state_send_failures_ = 0, states_with_invalid_fields_ = 0;
   std::uint64_t invalid_states_injected_ = 0;
