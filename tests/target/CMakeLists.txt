@@ -56,57 +56,58 @@ fc_add_m3_image(emulated_fixed_ops SOURCES emulated_fixed_ops.cpp)
 # Must FAIL tools/fpu_free_check.py (see fpu_canary.cpp); excluded from `all`.
 fc_add_m3_image(fpu_canary SOURCES fpu_canary.cpp OBJECTS m3_core_fixed)
 set_target_properties(fpu_canary PROPERTIES EXCLUDE_FROM_ALL TRUE)
+# The images tools/target runs, as one build target: `cmake --build --target A B C` builds
+# A, then B, then C, one at a time, so the two control cores would not compile side by side.
+add_custom_target(m3_images)
+add_dependencies(m3_images emulated_fixed_flight emulated_softfloat_flight emulated_fixed_replay
+  emulated_fixed_ops)
 else()
-# Cortex-M4F (preset stm32f405).
-
-add_executable(emulated_helix_flight
-  emulated_helix_flight.cpp
-  instruction_counter.cpp
-  semihosting.cpp
+# --- Cortex-M4F (preset stm32f405) ---
+# The plant and the harness are compiled once and linked into the images that need them
+# (OBJECT libraries, as on the M3: the .su/.ci files of tools/stack_usage.py stay beside
+# each object, tools/target collects them with the image's own).
+function(fc_m4f_flags target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE fc_core fc_protocol fc_warnings)
+  target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
+endfunction()
+add_library(m4f_plant OBJECT
   ${PROJECT_SOURCE_DIR}/sil/plant/quadrotor_plant.cpp
   ${PROJECT_SOURCE_DIR}/sil/plant/disturbances.cpp
-  ${PROJECT_SOURCE_DIR}/sil/experiment/run_metrics.cpp
-  $<TARGET_OBJECTS:hal_stm32f405_startup>)
-target_include_directories(emulated_helix_flight PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(emulated_helix_flight PRIVATE fc_core fc_protocol fc_warnings)
-target_compile_options(emulated_helix_flight PRIVATE -fstack-usage -fcallgraph-info=su)
-target_link_options(emulated_helix_flight PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
-  -Wl,-Map=$<TARGET_FILE:emulated_helix_flight>.map -specs=nosys.specs)
-# The controller is the product and must not allocate even here; the plant and the
-# metrics (test infrastructure) do not either.
-fc_forbid_heap(emulated_helix_flight)
+  ${PROJECT_SOURCE_DIR}/sil/experiment/run_metrics.cpp)
+add_library(m4f_harness OBJECT instruction_counter.cpp semihosting.cpp)
+foreach(lib m4f_plant m4f_harness)
+  fc_m4f_flags(${lib})
+endforeach()
 
+# fc_add_m4f_image(NAME SOURCES... [OBJECTS LIB...] [DEFINITIONS DEF...]): an emulated
+# image of the image's own sources, the harness, the object libraries named and start-up,
+# linked in that order, with the core and the protocol from their archives, its map next
+# to the ELF, and no heap: the controller is the product and must not allocate even here;
+# the plant and the metrics (test infrastructure) do not either.
+function(fc_add_m4f_image name)
+  cmake_parse_arguments(M4F "" "" "SOURCES;OBJECTS;DEFINITIONS" ${ARGN})
+  set(objects $<TARGET_OBJECTS:m4f_harness>)
+  foreach(lib IN LISTS M4F_OBJECTS)
+    list(APPEND objects $<TARGET_OBJECTS:${lib}>)
+  endforeach()
+  add_executable(${name} ${M4F_SOURCES} ${objects} $<TARGET_OBJECTS:hal_stm32f405_startup>)
+  fc_m4f_flags(${name})
+  target_compile_definitions(${name} PRIVATE ${M4F_DEFINITIONS})
+  target_link_options(${name} PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
+    -Wl,-Map=$<TARGET_FILE:${name}>.map -specs=nosys.specs)
+  fc_forbid_heap(${name})
+endfunction()
+
+# The helix flight of the issue: per-tick instruction counts, flight metrics, stack.
+fc_add_m4f_image(emulated_helix_flight SOURCES emulated_helix_flight.cpp OBJECTS m4f_plant)
 # The paper's and the flight configuration's helix through tick(), the float core with the
 # FPU (the source the M3 images are built from; report.json `flight_configuration`).
-add_executable(emulated_profiles_flight
-  emulated_m3_flight.cpp
-  instruction_counter.cpp
-  semihosting.cpp
-  ${PROJECT_SOURCE_DIR}/sil/plant/quadrotor_plant.cpp
-  ${PROJECT_SOURCE_DIR}/sil/plant/disturbances.cpp
-  ${PROJECT_SOURCE_DIR}/sil/experiment/run_metrics.cpp
-  $<TARGET_OBJECTS:hal_stm32f405_startup>)
-target_include_directories(emulated_profiles_flight PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(emulated_profiles_flight PRIVATE fc_core fc_protocol fc_warnings)
-target_compile_definitions(emulated_profiles_flight PRIVATE FC_M3_FIXED=0)
-target_compile_options(emulated_profiles_flight PRIVATE -fstack-usage -fcallgraph-info=su)
-target_link_options(emulated_profiles_flight PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
-  -Wl,-Map=$<TARGET_FILE:emulated_profiles_flight>.map -specs=nosys.specs)
-fc_forbid_heap(emulated_profiles_flight)
-
+fc_add_m4f_image(emulated_profiles_flight SOURCES emulated_m3_flight.cpp OBJECTS m4f_plant
+  DEFINITIONS FC_M3_FIXED=0)
 # The estimator, both loops and the CAN work on the frames of a host-recorded estimator-fed
 # flight (estimator_replay_record.cpp); no plant in the image (docs/target.md).
-add_executable(emulated_estimator_replay
-  emulated_estimator_replay.cpp
-  instruction_counter.cpp
-  semihosting.cpp
-  $<TARGET_OBJECTS:hal_stm32f405_startup>)
-target_include_directories(emulated_estimator_replay PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(emulated_estimator_replay PRIVATE fc_core fc_protocol fc_warnings)
-target_compile_options(emulated_estimator_replay PRIVATE -fstack-usage -fcallgraph-info=su)
-target_link_options(emulated_estimator_replay PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
-  -Wl,-Map=$<TARGET_FILE:emulated_estimator_replay>.map -specs=nosys.specs)
-fc_forbid_heap(emulated_estimator_replay)
+fc_add_m4f_image(emulated_estimator_replay SOURCES emulated_estimator_replay.cpp)
 
 # Must fail to link (see heap_canary.cpp); excluded from `all`.
 add_executable(heap_canary EXCLUDE_FROM_ALL heap_canary.cpp $<TARGET_OBJECTS:hal_stm32f405_startup>)
