@@ -27,14 +27,18 @@ add_test(NAME stack_usage_tool COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/test_st
 # canlog_decode's untrusted timestamps and the host programs' --duration bound.
 add_test(NAME untrusted_inputs COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/test_untrusted_inputs.sh ${CMAKE_BINARY_DIR})
 
+# The tests on vcan take the lock `vcan`, not RUN_SERIAL: one at a time (natively they share
+# vcan0; each user-mode Linux boot has its own umid and temporary directory), while the
+# other core runs the gtests. Only sim_outputs stays RUN_SERIAL (it rebuilds can_record in
+# this build tree, which other tests run).
 # The vcan launcher: vcan0 natively or inside user-mode Linux (needs tools/bootstrap sil).
 add_test(NAME vcan_launcher COMMAND ${PROJECT_SOURCE_DIR}/tests/vcan/test_with_vcan.sh)
-set_tests_properties(vcan_launcher PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(vcan_launcher PROPERTIES TIMEOUT 300 RESOURCE_LOCK vcan)
 
 # The SIL end to end over vcan0 in one boot: lockstep helix, recording and decoding,
 # failsafe and ESC timeouts, bad input (needs tools/bootstrap sil).
 add_test(NAME sil_socketcan COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil.sh)
-set_tests_properties(sil_socketcan PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+set_tests_properties(sil_socketcan PROPERTIES TIMEOUT 900 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/sil_test")
 
 # The SocketCAN HAL against real CAN_RAW sockets on vcan0, in one boot (needs tools/bootstrap
@@ -42,7 +46,7 @@ set_tests_properties(sil_socketcan PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
 add_test(NAME hal_socketcan
   COMMAND ${PROJECT_SOURCE_DIR}/sil/vcan/with_vcan --timeout 120 --
           ${CMAKE_CURRENT_SOURCE_DIR}/hal_linux/run_in_vcan.sh $<TARGET_FILE:socketcan_bus_tests>)
-set_tests_properties(hal_socketcan PROPERTIES TIMEOUT 200 RUN_SERIAL TRUE)
+set_tests_properties(hal_socketcan PROPERTIES TIMEOUT 200 RESOURCE_LOCK vcan)
 
 # ./tools/sim's SIL path from a build without can_record (as on a fresh clone): every
 # output it announces exists and is not empty, can.log decodes, the controller log's HDO
@@ -56,7 +60,7 @@ set_tests_properties(sim_outputs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 # state, arm, takeoff from the ground, hover, helix from the hover point, land, touchdown,
 # kill, state loss in hover, no re-arm, NodeStatus at 1 Hz (needs tools/bootstrap sil).
 add_test(NAME flight_modes_vcan COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_flight_modes.sh)
-set_tests_properties(flight_modes_vcan PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+set_tests_properties(flight_modes_vcan PROPERTIES TIMEOUT 600 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/flight_modes_test")
 
 # fc_node's parameters over vcan, scripted with ground_station's param steps: list all 73,
@@ -64,29 +68,29 @@ set_tests_properties(flight_modes_vcan PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 # save, restart with the same --param-store, the saved values read back and flown (needs
 # tools/bootstrap sil; docs/parameters.md "fc_node over the bus").
 add_test(NAME parameters_vcan COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_parameters.sh)
-set_tests_properties(parameters_vcan PROPERTIES TIMEOUT 500 RUN_SERIAL TRUE
+set_tests_properties(parameters_vcan PROPERTIES TIMEOUT 500 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/parameters_test")
 
 # The SIL flies the flight configuration with mocap sensing and 20 ms of rotor lag applied
 # by the plant process, sample for sample equal to its in-process twin (needs tools/bootstrap sil).
 add_test(NAME sil_flight_config COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_flight_config.sh)
-set_tests_properties(sil_flight_config PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(sil_flight_config PROPERTIES TIMEOUT 300 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")
 # The SIL flies the paper's experiment with fc_node in Q31.32 fixed point (--precision fixed),
 # sample for sample its in-process fixed twin through the same codecs, within the paper's
 # bounds and without a saturation (needs tools/bootstrap sil; about 60 s).
 add_test(NAME sil_fixed_point COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_fixed.sh)
-set_tests_properties(sil_fixed_point PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(sil_fixed_point PROPERTIES TIMEOUT 300 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")
 # The SIL flies on the firmware's estimate from RawIMU and MocapPose over vcan, sample for
 # sample equal to its in-process twin through the same codecs; a NaN IMU trips the failsafe.
 add_test(NAME sil_estimator COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_sil_estimator.sh)
-set_tests_properties(sil_estimator PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(sil_estimator PROPERTIES TIMEOUT 300 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR}")
 
 # Three rows of the fault table over vcan (plant on vcan0, flight controller on vcan1,
 # sil/nodes/can_fault_bridge between them): 1 % loss, bit flips the classic CRC catches, a
 # silent bus and the failsafe (needs tools/bootstrap sil; docs/reliability.md).
 add_test(NAME sil_fault_bridge COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_fault_bridge.sh)
-set_tests_properties(sil_fault_bridge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+set_tests_properties(sil_fault_bridge PROPERTIES TIMEOUT 600 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/fault_bridge_test")
