@@ -94,3 +94,9 @@ set_tests_properties(sil_estimator PROPERTIES TIMEOUT 300 RESOURCE_LOCK vcan
 add_test(NAME sil_fault_bridge COMMAND ${PROJECT_SOURCE_DIR}/tests/sil/test_fault_bridge.sh)
 set_tests_properties(sil_fault_bridge PROPERTIES TIMEOUT 600 RESOURCE_LOCK vcan
   ENVIRONMENT "FC_SIL_BUILD=${CMAKE_BINARY_DIR};FC_SIL_OUT=${CMAKE_BINARY_DIR}/fault_bridge_test")
+
+# Started first on a fresh clone (before ctest has a CTestCostData.txt, it orders by COST):
+# they are the longest tests and hold the lock `vcan` one after the other, so the gtests
+# fill the other core around them instead of leaving them a core to themselves at the end.
+set_tests_properties(vcan_launcher sil_socketcan hal_socketcan flight_modes_vcan parameters_vcan
+  sil_flight_config sil_fixed_point sil_estimator sil_fault_bridge PROPERTIES COST 100)
