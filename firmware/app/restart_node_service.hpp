@@ -1,15 +1,17 @@
 // The node's answer to uavcan.protocol.RestartNode (firmware/protocol/restart_node.hpp):
 // platform-free judging, frames in, one response frame out; the caller restarts.
 //
+//   not one single frame of 5 bytes, or anonymous
+//     (the decoder's kMalformed):                   not answered, counted (malformed)
 //   from a node that is not an allowed client (parameter_service.hpp's rule: the ground
-//     station, node 100), or anonymous:             not answered, counted (unknown_source)
-//   not one single frame of 5 bytes:                not answered, counted (malformed)
+//     station, node 100):                           not answered, counted (unknown_source)
 //   magic number other than 0xACCE551B1E:           ok = false, counted (refused_bad_magic)
 //   armed (any mode but disarmed):                  ok = false, counted (refused_armed): a
 //                                                   restart in the air stops the rotors
 //   otherwise:                                      ok = true (accepted); the caller sends the
 //                                                   response, then restarts.
-// Checked in that order: a wrong magic while armed counts as bad magic.
+// Checked in that order (as tests/fuzz/fuzz_esc_status_receiver.cpp asserts): a malformed
+// frame from an unknown node counts as malformed, a wrong magic while armed as bad magic.
 #pragma once
 
 #include <cstdint>

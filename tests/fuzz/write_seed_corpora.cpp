@@ -1,7 +1,8 @@
 // Writes the fuzz targets' seed corpora (tests/fuzz/corpus/<target>/) from the project's
 // own encoders, so that the fuzzers start from inputs the code really sees: RawCommand
 // frames of encode_raw_command, vehicle-state transfers of encode_vehicle_state and
-// encode_vehicle_state_fd, candump lines of those frames, the scenario command lines of
+// encode_vehicle_state_fd, esc.Status transfers of encode_esc_status with RestartNode requests
+// of encode_restart_node_request, candump lines of those frames, the scenario command lines of
 // scenario_command_line, and controller segments around hover.
 //
 //   write_seed_corpora OUT_DIR     (tools/fuzz-smoke --seeds rewrites the committed corpora)
@@ -16,7 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "firmware/protocol/esc_status.hpp"
+#include "firmware/protocol/flight_command.hpp"
 #include "firmware/protocol/raw_command.hpp"
+#include "firmware/protocol/restart_node.hpp"
 #include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
@@ -217,6 +221,57 @@ void sensor_receivers_corpus(const fs::path& root) {
   std::printf("sensor_receivers: %d\n", w.count());
 }
 
+/// esc.Status as the plant sends it (plant_node_main.cpp: ESC i every 100 ms, staggered by
+/// 25 ms, one transfer-ID counter for the four, 14.8 V, 298.15 K), each stream with one damage,
+/// and between the transfers RestartNode requests from the ground station (good, wrong magic,
+/// short, from another node).
+void esc_status_corpus(const fs::path& root) {
+  CorpusWriter w(root, "esc_status_receiver");
+  constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  for (int variant = 0; variant < 14; ++variant) {
+    std::string s;
+    s.push_back(static_cast<char>(variant == 5 ? 0x0B : 0));    // 5: 500 us transfer timeout
+    s.push_back(static_cast<char>(variant == 12 ? 0x80 : 0));   // 12: armed
+    const int transfers = 4 + variant % 3;
+    for (int k = 0; k < transfers; ++k) {
+      EscStatusMessage m;
+      m.error_count = static_cast<std::uint32_t>(variant == 13 ? 0xFFFFFFFFU : k / 4);
+      m.voltage_v = 14.8F;
+      m.current_a = 0.0F;
+      m.temperature_k = 298.15F;
+      m.rpm = 2370 + 13 * k;
+      m.power_rating_pct = static_cast<std::uint8_t>(50 + k);
+      m.esc_index = static_cast<std::uint8_t>(k % 4);
+      if (variant == 3 && k == 1) m.voltage_v = kNan;                                      // not measured
+      if (variant == 4 && k == 1) m.temperature_k = -1.0F;                                 // invalid value
+      if (variant == 4 && k == 2) m.current_a = std::numeric_limits<float>::infinity();    // invalid value
+      if (variant == 11 && k == 1) m.esc_index = 4;                                        // unknown ESC
+      const auto tid = static_cast<std::uint8_t>(variant == 6 && k == 1 ? 0 : k);          // 6: duplicate transfer ID
+      EscStatusFrames frames{};
+      const std::size_t n = encode_esc_status(m, tid, kPlantNodeId, frames);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (variant == 7 && k == 1 && i == 1) continue;  // a lost frame
+        CanFrame f = frames[i];
+        if (variant == 8 && k == 0 && i == 2) f.data[0] ^= 0x10;  // a flipped bit: bad CRC
+        if (variant == 10 && k == 1 && i == 2) f.dlc = 4;         // a wrong length at the end
+        const std::uint16_t step = i == 0 ? 25000 : 120;
+        append_record(s, to_any(f), step, fc::fuzz::kClassicData, variant == 9 && k == 1 && i == 0);
+        if (variant == 2 && i == 1) append_record(s, to_any(f), 10, fc::fuzz::kClassicData);  // delivered twice
+      }
+      // RestartNode requests to the flight controller between the statuses.
+      const std::uint64_t magic = variant == 1 && k == 0 ? kRestartNodeMagic + 1 : kRestartNodeMagic;
+      const std::uint8_t source = variant == 1 && k == 2 ? std::uint8_t{55} : kGroundStationNodeId;
+      if (k % 2 == 1 || variant <= 1) {
+        CanFrame r = encode_restart_node_request(magic, kFlightControllerNodeId, static_cast<std::uint8_t>(k), source);
+        if (variant == 0 && k == 1) r.dlc = 3;  // short
+        append_record(s, to_any(r), 300, fc::fuzz::kClassicData);
+      }
+    }
+    w.add(s);
+  }
+  std::printf("esc_status_receiver: %d\n", w.count());
+}
+
 std::string candump_line(double t, const CanAnyFrame& f, const char* iface = "vcan0") {
   char buf[256];
   int n = std::snprintf(buf, sizeof buf, "(%.6f) %s %08X#%s", t, iface, static_cast<unsigned>(f.id), f.fd ? "#1" : "");
@@ -325,6 +380,7 @@ int main(int argc, char** argv) {
   classic_receiver_corpus(root);
   fd_receiver_corpus(root);
   sensor_receivers_corpus(root);
+  esc_status_corpus(root);
   candump_corpus(root);
   command_line_corpus(root);
   flight_controller_corpus(root);
