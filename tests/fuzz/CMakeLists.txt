@@ -12,6 +12,7 @@ set(FC_FUZZ_TARGETS
   vehicle_state_fd_receiver
   sensor_receivers
   esc_status_receiver
+  flight_command_receiver
   candump_line
   command_line
   flight_controller
@@ -29,6 +30,7 @@ fc_fuzz_target(vehicle_state_receiver fc_protocol)
 fc_fuzz_target(vehicle_state_fd_receiver fc_protocol)
 fc_fuzz_target(sensor_receivers fc_protocol)
 fc_fuzz_target(esc_status_receiver fc_protocol)
+fc_fuzz_target(flight_command_receiver fc_protocol)
 fc_fuzz_target(candump_line sil_candump)
 fc_fuzz_target(command_line sil_experiment)
 fc_fuzz_target(flight_controller fc_core)

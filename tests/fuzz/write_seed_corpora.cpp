@@ -2,13 +2,15 @@
 // own encoders, so that the fuzzers start from inputs the code really sees: RawCommand
 // frames of encode_raw_command, vehicle-state transfers of encode_vehicle_state and
 // encode_vehicle_state_fd, esc.Status transfers of encode_esc_status with RestartNode requests
-// of encode_restart_node_request, candump lines of those frames, the scenario command lines of
+// of encode_restart_node_request, FlightCommands of encode_flight_command with NodeStatus
+// frames of encode_node_status, candump lines of those frames, the scenario command lines of
 // scenario_command_line, and controller segments around hover.
 //
 //   write_seed_corpora OUT_DIR     (tools/fuzz-smoke --seeds rewrites the committed corpora)
 //
 // Deterministic: the same files on every run, so a rewrite shows no diff unless an
 // encoder changed.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -19,8 +21,10 @@
 
 #include "firmware/protocol/esc_status.hpp"
 #include "firmware/protocol/flight_command.hpp"
+#include "firmware/protocol/node_status.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/restart_node.hpp"
+#include "firmware/protocol/transfer_id.hpp"
 #include "firmware/protocol/mocap_pose.hpp"
 #include "firmware/protocol/raw_imu.hpp"
 #include "firmware/protocol/vehicle_state_fd.hpp"
@@ -272,6 +276,71 @@ void esc_status_corpus(const fs::path& root) {
   std::printf("esc_status_receiver: %d\n", w.count());
 }
 
+/// FlightCommands as the ground station sends them (ground_station_main.cpp: a kind-none
+/// heartbeat every 50 ms, one transfer-ID counter, a mission of arm, takeoff 1 m, go-to, start
+/// reference, hold, land, disarm between them), with fc_node's NodeStatus (1 s) and a plant
+/// frame in between; each stream with one damage.
+void flight_command_corpus(const fs::path& root) {
+  CorpusWriter w(root, "flight_command_receiver");
+  struct Step {
+    std::uint8_t kind;
+    std::uint8_t reference;
+    std::array<std::int16_t, 3> position;
+  };
+  const Step mission[] = {{1, 0, {0, 0, 0}},       {4, 0, {0, 0, -256}}, {6, 0, {512, -384, -256}},
+                          {7, 2, {0, 0, 0}},       {5, 0, {0, 0, 0}},    {8, 0, {0, 0, 0}},
+                          {2, 0, {0, 0, 0}}};
+  for (int variant = 0; variant < 12; ++variant) {
+    std::string s;
+    std::uint8_t tid = 0;
+    std::uint8_t status_tid = 0;
+    int k = 0;
+    for (const Step& st : mission) {
+      for (int beat = 0; beat < 2; ++beat, ++k) {
+        FlightCommandMessage m;
+        m.target_node_id = kFlightControllerNodeId;
+        if (beat == 1) {
+          m.kind = st.kind;
+          m.reference = st.reference;
+          m.position_code = st.position;
+        }
+        if (variant == 1 && k == 3) m.target_node_id = 11;                         // another node
+        if (variant == 2 && k == 5) m.position_code[1] = -8192;                    // invalid position
+        if (variant == 3 && k == 7) m.kind = 9;                                    // unknown kind (no clamp: 4 bits)
+        if (variant == 4 && k == 7) m.reference = 6;                               // unknown reference
+        CanFrame f = encode_flight_command(m, tid, variant == 5 && k == 2 ? std::uint8_t{101} : kGroundStationNodeId);
+        if (variant == 3 && k == 7) dsdl_write_unsigned(f.data.data(), 7, 7, 9, 4);  // the encoder masks: write 9
+        if (variant == 4 && k == 7) dsdl_write_unsigned(f.data.data(), 7, 11, 6, 3);
+        if (variant == 6 && k == 4) f.dlc = 7;                                     // short
+        if (variant == 7 && k == 6) f.data[7] |= 0x20U;                            // toggle set
+        if (variant == 8 && k == 8) f.extended = false;                            // an 11-bit frame
+        if (variant == 10 && k == 1) f.data[7] &= 0x7FU;                           // start bit cleared
+        append_record(s, to_any(f), 50000, fc::fuzz::kClassicData, variant == 11 && k == 9);
+        if (variant == 9 && k == 4) append_record(s, to_any(f), 30, fc::fuzz::kClassicData);  // retransmitted
+        if (!(variant == 0 && k == 10)) tid = next_transfer_id(tid);  // 0: the same ID again, 50 ms later
+        if (k % 4 == 0) {
+          NodeStatusMessage n;
+          n.uptime_s = static_cast<std::uint32_t>(k / 4);
+          n.health = variant == 2 ? NodeHealth::kWarning : NodeHealth::kOk;
+          n.mode = k == 0 ? NodeMode::kInitialization : NodeMode::kOperational;
+          n.vendor_specific_status_code = static_cast<std::uint16_t>(0x0100U * static_cast<unsigned>(k));
+          CanFrame ns = encode_node_status(n, status_tid++, kFlightControllerNodeId);
+          if (variant == 6 && k == 8) ns.dlc = 6;
+          append_record(s, to_any(ns), 200, fc::fuzz::kClassicData);
+        }
+        if (k == 5) {
+          fc::RotorCommand<float> hover;
+          hover.rotor_speed_rad_s.fill(248.0F);
+          append_record(s, to_any(encode_raw_command(hover, RawCommandScaling{}, 3, kFlightControllerNodeId)), 100,
+                        fc::fuzz::kClassicData);
+        }
+      }
+    }
+    w.add(s);
+  }
+  std::printf("flight_command_receiver: %d\n", w.count());
+}
+
 std::string candump_line(double t, const CanAnyFrame& f, const char* iface = "vcan0") {
   char buf[256];
   int n = std::snprintf(buf, sizeof buf, "(%.6f) %s %08X#%s", t, iface, static_cast<unsigned>(f.id), f.fd ? "#1" : "");
@@ -381,6 +450,7 @@ int main(int argc, char** argv) {
   fd_receiver_corpus(root);
   sensor_receivers_corpus(root);
   esc_status_corpus(root);
+  flight_command_corpus(root);
   candump_corpus(root);
   command_line_corpus(root);
   flight_controller_corpus(root);
