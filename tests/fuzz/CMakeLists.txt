@@ -13,6 +13,7 @@ set(FC_FUZZ_TARGETS
   sensor_receivers
   esc_status_receiver
   flight_command_receiver
+  service_request_receiver
   candump_line
   command_line
   flight_controller
@@ -31,6 +32,7 @@ fc_fuzz_target(vehicle_state_fd_receiver fc_protocol)
 fc_fuzz_target(sensor_receivers fc_protocol)
 fc_fuzz_target(esc_status_receiver fc_protocol)
 fc_fuzz_target(flight_command_receiver fc_protocol)
+fc_fuzz_target(service_request_receiver fc_core)
 fc_fuzz_target(candump_line sil_candump)
 fc_fuzz_target(command_line sil_experiment)
 fc_fuzz_target(flight_controller fc_core)

@@ -3,7 +3,7 @@
 // frames of encode_raw_command, vehicle-state transfers of encode_vehicle_state and
 // encode_vehicle_state_fd, esc.Status transfers of encode_esc_status with RestartNode requests
 // of encode_restart_node_request, FlightCommands of encode_flight_command with NodeStatus
-// frames of encode_node_status, candump lines of those frames, the scenario command lines of
+// frames of encode_node_status, parameter requests of encode_transfer, candump lines of those frames, the scenario command lines of
 // scenario_command_line, and controller segments around hover.
 //
 //   write_seed_corpora OUT_DIR     (tools/fuzz-smoke --seeds rewrites the committed corpora)
@@ -22,6 +22,9 @@
 #include "firmware/protocol/esc_status.hpp"
 #include "firmware/protocol/flight_command.hpp"
 #include "firmware/protocol/node_status.hpp"
+#include "firmware/protocol/get_node_info.hpp"
+#include "firmware/protocol/param_services.hpp"
+#include "firmware/protocol/service_transfer.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/restart_node.hpp"
 #include "firmware/protocol/transfer_id.hpp"
@@ -341,6 +344,87 @@ void flight_command_corpus(const fs::path& root) {
   std::printf("flight_command_receiver: %d\n", w.count());
 }
 
+/// Parameter requests as the ground station sends them (ground_station_main.cpp's exchange():
+/// encode_transfer as node 100, one transfer-ID counter per service, priority 30, the whole
+/// transfer back to back): GetSet by index and by name, sets of a real, an integer and a
+/// boolean, ExecuteOpcode save and erase, GetNodeInfo; with a plant frame in between; each
+/// stream with one damage. The first byte: armed (variant 12), a failing storage (13).
+void service_request_corpus(const fs::path& root) {
+  CorpusWriter w(root, "service_request_receiver");
+  for (int variant = 0; variant < 16; ++variant) {
+    std::string s;
+    s.push_back(static_cast<char>(variant == 12 ? 1 : (variant == 13 ? 2 : (variant == 14 ? 4 : 0))));
+    std::uint8_t getset_tid = 0;
+    std::uint8_t opcode_tid = 0;
+    std::uint8_t info_tid = 0;
+    for (int k = 0; k < 7; ++k) {
+      std::uint8_t buf[kGetSetRequestMaxBytes]{};
+      std::size_t n = 0;
+      std::uint8_t type = kParamGetSetServiceId;
+      std::uint64_t signature = kParamGetSetSignature;
+      std::uint8_t* tid = &getset_tid;
+      GetSetRequest req;
+      switch (k) {
+        case 0: req.index = 0; break;                                 // list by index
+        case 1: req.index = 300; break;                               // beyond the table: the end
+        case 2: req.name = ParamName::of("veh.mass_kg"); break;       // get by name
+        case 3:                                                       // set a real
+          req.name = ParamName::of("fm.state_timeout_s");
+          req.value.tag = ParamValueTag::kReal;
+          req.value.real = variant == 4 ? 5.0F : 0.08F;               // 4: beyond its maximum
+          break;
+        case 4:                                                       // set an integer
+          req.name = ParamName::of("ctl.law");
+          req.value.tag = ParamValueTag::kInteger;
+          req.value.integer = variant == 5 ? std::int64_t{1} << 40 : 2;  // 5: beyond int32
+          break;
+        default: break;
+      }
+      if (k <= 4) {
+        n = encode_getset_request(req, buf, sizeof buf);
+      } else if (k == 5) {
+        type = kParamExecuteOpcodeServiceId;
+        signature = kParamExecuteOpcodeSignature;
+        tid = &opcode_tid;
+        n = encode_execute_opcode_request(ExecuteOpcodeRequest{variant == 6 ? std::uint8_t{7} : kOpcodeSave, 0}, buf,
+                                          sizeof buf);
+      } else {
+        type = kGetNodeInfoServiceId;
+        signature = kGetNodeInfoSignature;
+        tid = &info_tid;
+        n = variant == 7 ? 1 : 0;  // 7: a GetNodeInfo request with a byte
+      }
+      const std::uint8_t source = variant == 8 && k == 2 ? std::uint8_t{55} : (variant == 14 ? std::uint8_t{127} : kGroundStationNodeId);
+      std::array<CanFrame, 40> frames{};
+      const std::size_t count = encode_transfer(make_service_id(ServiceId{30, type, true, kFlightControllerNodeId, source}),
+                                                signature, buf, n, *tid, frames);
+      *tid = next_transfer_id(*tid);
+      for (std::size_t i = 0; i < count; ++i) {
+        if (variant == 1 && k == 2 && i == 1) continue;                   // a lost frame
+        CanFrame f = frames[i];
+        if (variant == 0 && k == 3 && i == 0) f.data[0] ^= 0x01U;         // the first CRC byte (--corrupt-crc)
+        if (variant == 2 && k == 3 && i == 1) f.data[f.dlc - 1U] ^= 0x20U;  // wrong toggle
+        if (variant == 3 && k == 2 && i + 1 == count) f.dlc = static_cast<std::uint8_t>(f.dlc - 1U);  // short end
+        if (variant == 9 && k == 0) f.id = make_service_id(ServiceId{30, type, true, kFlightControllerNodeId, 0});
+        if (variant == 10 && k == 4) f.id = make_service_id(ServiceId{30, 12, true, kFlightControllerNodeId, source});
+        if (variant == 15 && k == 1) f.data[0] = 0xFF;                    // a garbage single-frame payload
+        const std::uint16_t step = i == 0 ? 20000 : (variant == 11 && k == 3 && i == 1 ? 60000 : 150);
+        append_record(s, to_any(f), step, fc::fuzz::kClassicData);
+        if (variant == 11 && k == 3 && i == 1) append_record(s, to_any(f), 60000, fc::fuzz::kClassicData);  // late
+        if (variant == 1 && k == 4 && i == 1) append_record(s, to_any(f), 10, fc::fuzz::kClassicData);   // delivered twice
+      }
+      if (k == 3) {
+        fc::RotorCommand<float> hover;
+        hover.rotor_speed_rad_s.fill(248.0F);
+        append_record(s, to_any(encode_raw_command(hover, RawCommandScaling{}, 3, kFlightControllerNodeId)), 100,
+                      fc::fuzz::kClassicData);
+      }
+    }
+    w.add(s);
+  }
+  std::printf("service_request_receiver: %d\n", w.count());
+}
+
 std::string candump_line(double t, const CanAnyFrame& f, const char* iface = "vcan0") {
   char buf[256];
   int n = std::snprintf(buf, sizeof buf, "(%.6f) %s %08X#%s", t, iface, static_cast<unsigned>(f.id), f.fd ? "#1" : "");
@@ -451,6 +535,7 @@ int main(int argc, char** argv) {
   sensor_receivers_corpus(root);
   esc_status_corpus(root);
   flight_command_corpus(root);
+  service_request_corpus(root);
   candump_corpus(root);
   command_line_corpus(root);
   flight_controller_corpus(root);
