@@ -346,9 +346,9 @@ void flight_command_corpus(const fs::path& root) {
 
 /// Parameter requests as the ground station sends them (ground_station_main.cpp's exchange():
 /// encode_transfer as node 100, one transfer-ID counter per service, priority 30, the whole
-/// transfer back to back): GetSet by index and by name, sets of a real, an integer and a
-/// boolean, ExecuteOpcode save and erase, GetNodeInfo; with a plant frame in between; each
-/// stream with one damage. The first byte: armed (variant 12), a failing storage (13).
+/// transfer back to back): GetSet by index, past the end and by name, sets of a real and an
+/// integer, ExecuteOpcode save, GetNodeInfo; with a plant frame in between; each stream with
+/// one damage. The first byte: armed (variant 12), a failing storage (13), node 127 allowed (14).
 void service_request_corpus(const fs::path& root) {
   CorpusWriter w(root, "service_request_receiver");
   for (int variant = 0; variant < 16; ++variant) {
