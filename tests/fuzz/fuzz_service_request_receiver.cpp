@@ -254,8 +254,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // First byte: armed (bit 0), a failing storage (bit 1), the DroneCAN GUI tool (127) allowed
   // besides the ground station (bit 2).
   const auto config_byte = in.take<std::uint8_t>();
-  static bool armed = false;
-  armed = (config_byte & 1U) != 0;
+  const bool armed = (config_byte & 1U) != 0;  // read by the registry through its context pointer
   StorageDouble storage{(config_byte & 2U) == 0};
   AllowedClients clients{{kGroundStationNodeId, 0, 0, 0}};
   if ((config_byte & 4U) != 0) clients.node_ids[1] = 127;
