@@ -21,7 +21,9 @@
 //     transfer_frame_count(length) frames (the ones that joined it and its end frame);
 //   - round trip: encode_transfer of the accepted payload with its ID, the service's signature
 //     and its transfer ID gives the frames that made it, data bytes and DLC bit for bit, and IDs
-//     up to the priority bits (the receiver does not compare a continuation's priority).
+//     up to the priority bits: the receiver, like libcanard v0's transfer descriptor (data
+//     type, transfer kind, source, destination), does not compare a continuation's priority
+//     with its start's; a run comparing whole IDs found such a transfer within 60 s.
 //   ParameterService
 //   - its transport counters equal the standalone receiver's;
 //   - a frame that completes no request gets no answer and changes no service counter;
