@@ -138,7 +138,13 @@ class InertialNavigationFilter {
     const std::size_t lag = params_.pose_latency_ticks;
     bool corrected = false;
     if (!initialized_) {
-      if (fix.valid && fix_finite(fix)) corrected = initialize(fix);
+      if (fix.valid) {
+        if (fix_finite(fix)) {
+          corrected = initialize(fix);
+        } else {
+          ++counters_.pose_invalid;  // refused before the first good fix too
+        }
+      }
     } else {
       // Bring the fusion horizon to the time this tick's fix describes (t_k - lag): one step
       // over [t_{k-lag-1}, t_{k-lag}] with the samples at both ends.

@@ -3,8 +3,11 @@
 // clamp that let NaN through).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/control/rotor_mixer.hpp"
@@ -108,6 +111,112 @@ TYPED_TEST(GarbageInputController, HugeFiniteMidFlightSamplesAreRefusedOnEveryCh
     for (T w : cmd.rotor_speed_rad_s) ASSERT_TRUE(std::isfinite(w));
   }
   EXPECT_EQ(fc.status().observer_resets, 0U);
+}
+
+// The entrance's plausibility bounds (docs/derivation.md section 16), channel by channel: a
+// state with one component NaN, infinite or beyond its bound in either direction is refused
+// by the position loop (counted once per position tick) and, when the component is an
+// attitude one, by the attitude loop too (counted each tick, the last command held exactly).
+template <typename T>
+struct StateChannel {
+  const char* name;
+  std::array<T, 3> VehicleState<T>::*field;
+  T bound;
+  bool attitude;
+};
+
+template <typename T>
+std::vector<T> beyond(T bound) {
+  return {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(),
+          -std::numeric_limits<T>::infinity(), T(2) * bound, T(-2) * bound};
+}
+
+TYPED_TEST(GarbageInputController, EveryStateChannelBeyondItsBoundIsRefusedAndCounted) {
+  using T = TypeParam;
+  const StateChannel<T> channels[] = {
+      {"position", &VehicleState<T>::position_m, T(1e4), false},
+      {"velocity", &VehicleState<T>::velocity_m_s, T(200), false},
+      {"euler", &VehicleState<T>::euler_rad, T(1e3), true},
+      {"body rate", &VehicleState<T>::body_rate_rad_s, T(100), true},
+  };
+  for (const bool flight : {false, true}) {
+    const FlightControllerConfig<T> config = flight ? FlightControllerConfig<T>::flight() : FlightControllerConfig<T>::paper();
+    const int divider = config.position_divider;
+    for (const StateChannel<T>& ch : channels) {
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        for (const T bad : beyond(ch.bound)) {
+          FlightController<T> fc;
+          ASSERT_EQ(fc.configure(config), FlightController<T>::ConfigureResult::kOk);
+          RotorCommand<T> held{};
+          for (int k = 0; k < 4 * divider; ++k) held = fc.tick(level_at<T>(0, 0, -1), hold_at<T>(0, 0, -1));
+          VehicleState<T> s = level_at<T>(0, 0, -1);
+          (s.*ch.field)[axis] = bad;
+          for (int k = 0; k < divider; ++k) {  // one position tick, `divider` attitude ticks
+            const RotorCommand<T> cmd = fc.tick(s, hold_at<T>(0, 0, -1));
+            for (std::size_t i = 0; i < 4; ++i) {
+              ASSERT_TRUE(std::isfinite(cmd.rotor_speed_rad_s[i]));
+              if (ch.attitude) {
+                EXPECT_EQ(cmd.rotor_speed_rad_s[i], held.rotor_speed_rad_s[i]) << ch.name;
+              }
+            }
+          }
+          EXPECT_EQ(fc.status().rejected_position_samples, 1U) << ch.name << axis << " " << bad << " " << flight;
+          EXPECT_EQ(fc.status().rejected_attitude_samples, ch.attitude ? std::uint32_t(divider) : 0U)
+              << ch.name << axis << " " << bad << " " << flight;
+          EXPECT_EQ(fc.status().implausible_position_samples, 0U);
+        }
+      }
+    }
+  }
+}
+
+// The reference likewise: its position, velocity and acceleration per axis and its yaw. A bad
+// yaw reference is refused by both loops (the attitude loop tracks it); the others by the
+// position loop only, whose last setpoint the attitude loop keeps flying.
+TYPED_TEST(GarbageInputController, EveryReferenceChannelBeyondItsBoundIsRefusedAndCounted) {
+  using T = TypeParam;
+  struct Channel {
+    const char* name;
+    Vec3<T> PositionReference<T>::*field;
+    T bound;
+  };
+  const Channel channels[] = {{"position", &PositionReference<T>::position_m, T(1e4)},
+                              {"velocity", &PositionReference<T>::velocity_m_s, T(200)},
+                              {"acceleration", &PositionReference<T>::accel_m_s2, T(1e3)}};
+  for (const bool flight : {false, true}) {
+    const FlightControllerConfig<T> config = flight ? FlightControllerConfig<T>::flight() : FlightControllerConfig<T>::paper();
+    const int divider = config.position_divider;
+    // Index 3 x 3 + k: the yaw reference.
+    for (std::size_t c = 0; c < 4; ++c) {
+      for (std::size_t axis = 0; axis < (c < 3 ? 3U : 1U); ++axis) {
+        for (const T bad : beyond(c < 3 ? channels[c].bound : T(1e3))) {
+          FlightController<T> fc;
+          ASSERT_EQ(fc.configure(config), FlightController<T>::ConfigureResult::kOk);
+          RotorCommand<T> held{};
+          for (int k = 0; k < 4 * divider; ++k) held = fc.tick(level_at<T>(0, 0, -1), hold_at<T>(0, 0, -1));
+          PositionReference<T> r = hold_at<T>(0, 0, -1);
+          if (c < 3) {
+            (r.*channels[c].field)[static_cast<int>(axis)] = bad;
+          } else {
+            r.yaw_rad = bad;
+          }
+          for (int k = 0; k < divider; ++k) {
+            const RotorCommand<T> cmd = fc.tick(level_at<T>(0, 0, -1), r);
+            for (std::size_t i = 0; i < 4; ++i) {
+              ASSERT_TRUE(std::isfinite(cmd.rotor_speed_rad_s[i]));
+              // The attitude loop flies the setpoint it had (or holds the command): hover.
+              EXPECT_NEAR(double(cmd.rotor_speed_rad_s[i]), double(held.rotor_speed_rad_s[i]),
+                          1e-3 * double(held.rotor_speed_rad_s[i]));
+            }
+          }
+          const char* name = c < 3 ? channels[c].name : "yaw";
+          EXPECT_EQ(fc.status().rejected_position_samples, 1U) << name << axis << " " << bad << " " << flight;
+          EXPECT_EQ(fc.status().rejected_attitude_samples, c == 3 ? std::uint32_t(divider) : 0U)
+              << name << " " << bad << " " << flight;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -92,5 +92,33 @@ TEST(HigherOrderSlidingModeObserver, RejectsBadConfigurationAndInput) {
   EXPECT_TRUE(hosm.lumped_disturbance_rad_s2().allFinite());
 }
 
+// A step that is not a positive, finite time is refused and counted like a bad sample, and
+// leaves the estimate where it was (no step, no state change); so does a configuration whose
+// Lipschitz bound on any axis is not positive (NaN included), which keeps the previous gains.
+TEST(HigherOrderSlidingModeObserver, RejectsNonPositiveOrNonFiniteStepsAndGains) {
+  using Hosm = HigherOrderSlidingModeObserver<double>;
+  Hosm hosm;
+  ASSERT_EQ(hosm.configure({Vec3<double>::Constant(600.0)}), Hosm::ConfigureResult::kOk);
+  hosm.initialize(Vec3<double>(0.01, -0.02, 0.03), Vec3<double>::Zero());
+  hosm.update(Vec3<double>(0.01, -0.02, 0.03), Vec3<double>(1.0, 0.0, 0.0), 1e-3);
+  const Vec3<double> z1 = hosm.error_estimate_rad();
+  const Vec3<double> z2 = hosm.error_rate_estimate_rad_s();
+  const Vec3<double> z3 = hosm.lumped_disturbance_rad_s2();
+  for (const double dt : {0.0, -1e-3, std::nan("")}) hosm.update(Vec3<double>::Constant(0.5), Vec3<double>::Ones(), dt);
+  EXPECT_EQ(hosm.rejected_input_count(), 3U);
+  EXPECT_EQ(hosm.error_estimate_rad(), z1);
+  EXPECT_EQ(hosm.error_rate_estimate_rad_s(), z2);
+  EXPECT_EQ(hosm.lumped_disturbance_rad_s2(), z3);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double bad : {0.0, -1.0, std::nan("")}) {
+      Vec3<double> l = Vec3<double>::Constant(600.0);
+      l[axis] = bad;
+      EXPECT_EQ(hosm.configure({l}), Hosm::ConfigureResult::kNonPositiveGain) << axis << " " << bad;
+    }
+  }
+  EXPECT_TRUE(hosm.initialized());  // a refused configuration does not reset the observer
+  EXPECT_EQ(hosm.error_estimate_rad(), z1);
+}
+
 }  // namespace
 }  // namespace fc

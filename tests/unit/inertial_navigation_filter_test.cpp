@@ -455,6 +455,174 @@ TEST(InertialNavigationFilter, ConfigureRefusesNonsense) {
   EXPECT_EQ(f.configure(p), Filter::ConfigureResult::kInvalidGate);
 }
 
+// Each term of configure()'s checks refuses on its own, with its reason, and leaves the
+// filter as it was (the defaults still configured).
+TEST(InertialNavigationFilter, ConfigureRefusesEachBadParameterOnItsOwn) {
+  using R = Filter::ConfigureResult;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* name;
+    void (*spoil)(Filter::Params&);
+    R expected;
+  };
+  // Strictly positive and finite: the white-noise densities, random walks and priors.
+  double Filter::Params::*const positive[] = {
+      &Filter::Params::gyro_noise_density,  &Filter::Params::gyro_bias_random_walk,
+      &Filter::Params::gyro_bias_initial_sigma_rad_s, &Filter::Params::accel_noise_density,
+      &Filter::Params::accel_bias_random_walk, &Filter::Params::accel_bias_initial_sigma_m_s2,
+      &Filter::Params::pose_position_sigma_m, &Filter::Params::pose_attitude_sigma_rad,
+      &Filter::Params::initial_velocity_sigma_m_s};
+  for (double Filter::Params::*member : positive) {
+    for (double bad : {0.0, -1.0, nan, inf}) {
+      Filter f;
+      Filter::Params p{};
+      p.*member = bad;
+      EXPECT_EQ(f.configure(p), R::kInvalidNoise) << bad;
+    }
+  }
+  // Zero allowed (that error source switched off), negative or NaN refused.
+  double Filter::Params::*const non_negative[] = {
+      &Filter::Params::attitude_error_correlation_s, &Filter::Params::gyro_scale_error_sigma,
+      &Filter::Params::accel_body_bias_sigma_m_s2, &Filter::Params::gyro_scale_error_correlation_s};
+  for (double Filter::Params::*member : non_negative) {
+    Filter f;
+    Filter::Params p{};
+    p.*member = 0.0;
+    EXPECT_EQ(f.configure(p), R::kOk);
+    for (double bad : {-1e-9, nan}) {
+      p.*member = bad;
+      EXPECT_EQ(f.configure(p), R::kInvalidNoise) << bad;
+    }
+  }
+  const Case cases[] = {
+      {"dt 0", [](Filter::Params& p) { p.dt_s = 0.0; }, R::kInvalidPeriod},
+      {"gravity 0", [](Filter::Params& p) { p.gravity_m_s2 = 0.0; }, R::kInvalidPeriod},
+      {"gravity NaN", [](Filter::Params& p) { p.gravity_m_s2 = std::numeric_limits<double>::quiet_NaN(); },
+       R::kInvalidPeriod},
+      {"attitude gate 0", [](Filter::Params& p) { p.attitude_gate_chi2 = 0.0; }, R::kInvalidGate},
+      {"position gate NaN", [](Filter::Params& p) { p.position_gate_chi2 = std::numeric_limits<double>::quiet_NaN(); },
+       R::kInvalidGate},
+      {"no rejections before a reset", [](Filter::Params& p) { p.reset_after_rejections = 0; }, R::kInvalidGate},
+      {"gyro range 0", [](Filter::Params& p) { p.gyro_range_rad_s = 0.0; }, R::kInvalidGate},
+      {"accel range -1", [](Filter::Params& p) { p.accel_range_m_s2 = -1.0; }, R::kInvalidGate},
+  };
+  for (const Case& c : cases) {
+    Filter f;
+    Filter::Params p{};
+    c.spoil(p);
+    EXPECT_EQ(f.configure(p), c.expected) << c.name;
+    EXPECT_DOUBLE_EQ(f.params().dt_s, Filter::Params{}.dt_s) << c.name;  // the refused set not taken
+  }
+  Filter f;
+  Filter::Params p{};
+  p.pose_latency_ticks = Filter::kMaxDelayTicks;  // the largest compensable latency is accepted
+  EXPECT_EQ(f.configure(p), R::kOk);
+}
+
+// With no good IMU sample yet, a refused one is replaced by a vehicle at rest (zero rate,
+// specific force -g): the estimate neither turns nor falls. A zero specific force instead
+// would read as free fall, 0.98 m/s of climb after 100 ms.
+TEST(InertialNavigationFilter, InvalidImuBeforeAnyGoodSampleStandsInAtRest) {
+  Filter f = configured();
+  ImuSample<double> invalid = at_rest();
+  invalid.valid = false;
+  invalid.gyro_rad_s = {1.0, 1.0, 1.0};
+  invalid.specific_force_m_s2 = {0.0, 0.0, 0.0};
+  f.update(invalid, fix_at(0.1));
+  for (int k = 0; k < 100; ++k) {
+    const VehicleState<double> s = f.update(invalid, PoseFix<double>{});
+    ASSERT_FALSE(f.health().imu);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(s.body_rate_rad_s[i], 0.0, 1e-12);
+      EXPECT_NEAR(s.velocity_m_s[i], 0.0, 1e-9);
+      EXPECT_NEAR(s.euler_rad[i], 0.0, 1e-12);
+    }
+    EXPECT_NEAR(s.position_m[0], 0.1, 1e-9);
+  }
+  EXPECT_EQ(f.counters().imu_invalid, 101U);
+  EXPECT_EQ(f.counters().imu_saturated, 0U);
+}
+
+// A fix that is not finite (in position or attitude) or not a unit quaternion is refused
+// before the first good one too: the filter stays uninitialised (NaN out), each counted; the
+// first good fix then initialises it.
+TEST(InertialNavigationFilter, BadFixBeforeInitialisationIsCountedAndDoesNotInitialise) {
+  Filter f = configured();
+  PoseFix<double> nan_position = fix_at(std::numeric_limits<double>::quiet_NaN());
+  PoseFix<double> inf_attitude = fix_at(0.0);
+  inf_attitude.attitude_wxyz[2] = std::numeric_limits<double>::infinity();
+  PoseFix<double> not_unit = fix_at(0.0);
+  not_unit.attitude_wxyz = {0.9, 0.0, 0.0, 0.0};  // |q|^2 = 0.81
+  for (const PoseFix<double>& bad : {nan_position, inf_attitude, not_unit}) {
+    const VehicleState<double> s = f.update(at_rest(), bad);
+    EXPECT_FALSE(f.initialized());
+    EXPECT_TRUE(std::isnan(s.position_m[0]));
+    EXPECT_FALSE(f.health().pose);
+  }
+  EXPECT_EQ(f.counters().pose_invalid, 3U);
+  EXPECT_EQ(f.counters().fixes_used, 0U);
+  f.update(at_rest(), fix_at(0.2));
+  EXPECT_TRUE(f.initialized());
+  EXPECT_EQ(f.counters().fixes_used, 1U);
+}
+
+// After initialisation, a non-finite attitude in an otherwise good fix is refused whole
+// (the position part is not used either) and counted.
+TEST(InertialNavigationFilter, NonFiniteAttitudeInAFixIsRefusedWhole) {
+  Filter f = configured();
+  f.update(at_rest(), fix_at(0.0));
+  PoseFix<double> bad = fix_at(0.05);
+  bad.attitude_wxyz[1] = std::numeric_limits<double>::quiet_NaN();
+  f.update(at_rest(), bad);
+  EXPECT_EQ(f.counters().pose_invalid, 1U);
+  EXPECT_EQ(f.counters().fixes_used, 1U);
+  EXPECT_NEAR(f.fusion_position_m()[0], 0.0, 1e-12);
+  EXPECT_FALSE(f.position_updated());
+  EXPECT_FALSE(f.attitude_updated());
+}
+
+// q and -q are the same rotation: a fix whose quaternion has the other sign is an innovation
+// of zero, accepted, not gated.
+TEST(InertialNavigationFilter, FixWithTheOtherQuaternionSignIsTheSameAttitude) {
+  Filter f = configured();
+  f.update(at_rest(), fix_at(0.0));
+  PoseFix<double> flipped = fix_at(0.0);
+  flipped.attitude_wxyz = {-1.0, 0.0, 0.0, 0.0};
+  for (int k = 0; k < 20; ++k) f.update(at_rest(), flipped);
+  EXPECT_EQ(f.counters().attitude_gated, 0U);
+  EXPECT_EQ(f.counters().fixes_used, 21U);
+  const Vec4<double>& q = f.fusion_attitude_wxyz();
+  EXPECT_NEAR(std::abs(q[0]), 1.0, 1e-12);
+}
+
+// A persistent attitude step (20 deg of yaw: the mocap body re-defined) is refused
+// reset_after_rejections - 1 times, each counted, then the attitude is re-anchored on the fix.
+TEST(InertialNavigationFilter, PersistentAttitudeStepIsReanchoredAfterTheConfiguredRejections) {
+  Filter f = configured();
+  for (int k = 0; k < 500; ++k) f.update(at_rest(), k % 10 == 0 ? fix_at(0.0) : PoseFix<double>{});
+  const double yaw = 20.0 * kDeg;
+  PoseFix<double> turned = fix_at(0.0);
+  turned.attitude_wxyz = {std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
+  const std::uint32_t n = f.params().reset_after_rejections;
+  for (std::uint32_t k = 0; k + 1 < n; ++k) {
+    const VehicleState<double> s = f.update(at_rest(), turned);
+    EXPECT_NEAR(s.euler_rad[2], 0.0, 1e-3);  // refused: still the old yaw
+  }
+  EXPECT_EQ(f.counters().attitude_gated, n - 1);
+  EXPECT_EQ(f.counters().attitude_resets, 0U);
+  const VehicleState<double> s = f.update(at_rest(), turned);
+  EXPECT_EQ(f.counters().attitude_gated, n);
+  EXPECT_EQ(f.counters().attitude_resets, 1U);
+  EXPECT_TRUE(f.attitude_updated());
+  EXPECT_NEAR(s.euler_rad[2], yaw, 1e-9);
+  // The attitude covariance restarts at the fix's: sigma^2 on the diagonal.
+  EXPECT_NEAR(f.attitude_covariance()(2, 2), std::pow(f.params().pose_attitude_sigma_rad, 2), 1e-15);
+  // The next fix agrees with the new attitude: accepted.
+  f.update(at_rest(), turned);
+  EXPECT_EQ(f.counters().attitude_gated, n);
+}
+
 // Round trip of the output convention: Euler -> quaternion (the plant's) -> Euler (the filter's).
 TEST(InertialNavigationFilter, EulerFromQuaternionInvertsThePlantsConvention) {
   for (const std::array<double, 3>& e : {std::array<double, 3>{0.3, -0.2, 1.0}, std::array<double, 3>{-1.2, 0.7, -2.5},
