@@ -115,5 +115,20 @@ TEST(CommandedProgramEsc, RestartStartsDisarmedWithoutEscKnowledge) {
   EXPECT_EQ(r.program.restarts(), 1U);
 }
 
+// A node started at a later time on its clock (lockstep: a process restarted mid-flight sees
+// the plant's sample time): its uptime starts at 0 there and counts whole seconds from it,
+// however long the clock ran before; a second start changes nothing.
+TEST(CommandedProgramEsc, UptimeCountsFromTheFirstTickOnTheNodesClock) {
+  Rig r;
+  const std::uint64_t first_tick_us = 10'000'000U;
+  EXPECT_EQ(r.program.node_status(0).uptime_s, 0U);  // before any tick
+  r.program.start_uptime_clock(first_tick_us);
+  EXPECT_EQ(r.program.node_status(first_tick_us).uptime_s, 0U);
+  EXPECT_EQ(r.program.node_status(first_tick_us + 999'999U).uptime_s, 0U);
+  r.program.start_uptime_clock(first_tick_us + 1'500'000U);
+  EXPECT_EQ(r.program.node_status(first_tick_us + 2'000'000U).uptime_s, 2U);
+}
+
+
 }  // namespace
 }  // namespace fc::app::linux_node

@@ -96,7 +96,17 @@ class CommandedProgram {
     esc_monitor_ = EscHealthMonitor{};
     esc_reporting_ = false;
     uptime_origin_us_ = now_us;
+    uptime_started_ = true;
     ++restarts_;
+  }
+  /// The uptime counts from the node's first tick on its clock. In lockstep that clock is the
+  /// plant's sample time, which for a node started mid-flight (a process restarted after a
+  /// crash) is not 0: counting from 0 there made NodeStatus jump from 0 (the statuses sent
+  /// before the first sample) to the plant's time. Later calls change nothing.
+  void start_uptime_clock(std::uint64_t now_us) {
+    if (uptime_started_) return;
+    uptime_origin_us_ = now_us;
+    uptime_started_ = true;
   }
   std::uint32_t restarts() const { return restarts_; }
   std::uint32_t esc_losses_in_flight() const { return esc_losses_in_flight_; }
@@ -377,6 +387,7 @@ class CommandedProgram {
   std::uint32_t esc_losses_in_flight_ = 0, restarts_ = 0;
   std::uint64_t armed_ticks_without_esc_status_ = 0, first_esc_loss_in_flight_us_ = 0;
   std::uint64_t uptime_origin_us_ = 0;
+  bool uptime_started_ = false;
   FlightModeCounters counters_before_restarts_{};
   std::uint32_t flights_before_restarts_ = 0;
   std::array<Pending, 8> queue_{};

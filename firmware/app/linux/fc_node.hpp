@@ -107,6 +107,7 @@ class FcNode {
   void tick(std::uint64_t now_us, std::uint64_t state_us, std::uint8_t command_transfer_id) {
     fc::RotorCommand<float> command{};
     if (commanded()) {
+      commanded_.start_uptime_clock(now_us);
       const auto out = commanded_.tick(now_us, state_input(state_us), log_ring_, mode_ring_);
       command = out.command;
       publish_status(now_us, out.answered);
