@@ -67,6 +67,30 @@ TEST(BarrierGainLaw, EveryTermMatchesTheIndependentFormulaInsideAndBeyondTheEdge
   }
 }
 
+// With the filter off (time constant 0, flight() and paper()), beta is each tick's own
+// error: two ticks at the same time (a step the filter would ignore) and a NaN tick each get
+// their own gain, and the filter's state is never written (nothing copied on this path).
+TEST(BarrierGainLaw, UnfilteredBarrierTakesEachTicksOwnErrorAndLeavesTheFilterAlone) {
+  PpcPositionLaw<double> law = make_law();
+  const double t = 30.0;
+  for (double lambda : {0.6, -0.3, 0.6}) {
+    const PositionLawInput<double> in = input(t, lambda * rho(t), 0.2, 0.7, -0.4, 0.15);
+    const Vec3<double> a = law.update(in);
+    for (int i = 0; i < 3; ++i) {
+      const double lambda_i = in.error_m[i] / rho(t);
+      EXPECT_NEAR(law.last_barrier_gain()[i], 1.0 / (1.0 - lambda_i * lambda_i), 1e-12) << "lambda " << lambda;
+      const double want = expected_accel(t, in.error_m[i], in.error_rate_m_s[i], in.velocity_m_s[i],
+                                         in.reference_accel_m_s2[i], in.disturbance_accel_m_s2[i]);
+      EXPECT_NEAR(a[i], want, 1e-12 * (1.0 + std::abs(want))) << "lambda " << lambda << " axis " << i;
+    }
+    EXPECT_TRUE(law.barrier_error_m().isZero(0.0));
+  }
+  // NaN compares false both ways: the gain lands on beta_max, as for any error beyond the edge.
+  law.update(input(t, std::nan(""), 0.0, 0.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(law.last_barrier_gain()[0], 1.0 / (1.0 - kLambdaMax * kLambdaMax));
+  EXPECT_TRUE(law.barrier_error_m().isZero(0.0));
+}
+
 TEST(BarrierGainLaw, RestoringAuthorityKeepsGrowingBeyondTheEdge) {
   PpcPositionLaw<double> law = make_law();
   const double t = 30.0;

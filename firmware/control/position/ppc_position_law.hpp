@@ -77,8 +77,9 @@ class PpcPositionLaw {
     filter_time_s_ = T(0);
     filter_started_ = false;
   }
-  /// The low-passed error beta was taken from at the last update (the error itself when
-  /// barrier_error_time_constant_s is 0).
+  /// The low-passed error beta was taken from at the last update. With
+  /// barrier_error_time_constant_s 0 the filter is off: beta is taken from the input's error
+  /// itself (not copied, this runs every position tick) and this stays where reset() left it.
   const Vec3<T>& barrier_error_m() const { return filtered_error_m_; }
 
   const std::array<PrescribedPerformanceState<T>, 3>& last_transform() const { return last_; }
@@ -89,10 +90,10 @@ class PpcPositionLaw {
   Vec3<T> barrier_gain_update(const PositionLawInput<T>& in) {
     Vec3<T> a_u;
     const T lambda_max = params_.barrier_lambda_max;
-    update_barrier_error(in);
+    const Vec3<T>& gain_error_m = barrier_error(in);
     for (int i = 0; i < 3; ++i) {
       const PerformanceEnvelopeAxis<T>& env = params_.envelope[static_cast<std::size_t>(i)];
-      const T lambda_raw = filtered_error_m_[i] / env.rho_m(in.time_s);
+      const T lambda_raw = gain_error_m[i] / env.rho_m(in.time_s);
       // NaN compares false both ways: it lands on +lambda_max, so the gain stays finite.
       const T lambda = lambda_raw < lambda_max ? (lambda_raw > -lambda_max ? lambda_raw : -lambda_max) : lambda_max;
       if (!(math::abs(lambda_raw) < lambda_max)) ++clamp_count_;
@@ -105,25 +106,25 @@ class PpcPositionLaw {
     return a_u;
   }
 
-  /// First-order low-pass of e, backward Euler (stable for any step): x += dt/(T + dt) (e - x).
-  /// A non-finite error or a non-positive step leaves the filter where it was.
-  void update_barrier_error(const PositionLawInput<T>& in) {
+  /// The error beta is taken from: the input's own (by reference, the default path does no
+  /// work) when the filter is off, else its first-order low-pass, backward Euler (stable for
+  /// any step): x += dt/(T + dt) (e - x). A non-finite error or a non-positive step leaves
+  /// the filter where it was.
+  const Vec3<T>& barrier_error(const PositionLawInput<T>& in) {
     const T tau = params_.barrier_error_time_constant_s;
-    if (!(tau > T(0))) {
-      filtered_error_m_ = in.error_m;
-      return;
-    }
+    if (!(tau > T(0))) return in.error_m;
     if (!filter_started_) {
-      if (!math::all_finite(in.error_m)) return;
+      if (!math::all_finite(in.error_m)) return filtered_error_m_;
       filtered_error_m_ = in.error_m;
       filter_time_s_ = in.time_s;
       filter_started_ = true;
-      return;
+      return filtered_error_m_;
     }
     const T dt = in.time_s - filter_time_s_;
-    if (!(dt > T(0)) || !math::all_finite(in.error_m)) return;
+    if (!(dt > T(0)) || !math::all_finite(in.error_m)) return filtered_error_m_;
     filter_time_s_ = in.time_s;
     filtered_error_m_ += (dt / (tau + dt)) * (in.error_m - filtered_error_m_);
+    return filtered_error_m_;
   }
 
   Params params_{};
