@@ -18,44 +18,25 @@
 # About 2 min (two 23 s / 8 s lockstep flights at a real-time factor near 0.6, one 8 s real-time one).
 # Env: FC_SIL_BUILD, FC_SIL_OUT. Last line "N passed, M failed".
 set -u -o pipefail
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-BUILD=${FC_SIL_BUILD:-$ROOT/build/host-release}
-OUT=${FC_SIL_OUT:-$(mktemp -d /tmp/test_fault_bridge.XXXXXX)}
-mkdir -p "$OUT"
-rm -rf "${OUT:?}"/{drop,crc,silence,twin_fd,twin_classic} "$OUT/guest_status"
-for exe in firmware/app/linux/fc_node sil/nodes/plant_node sil/nodes/can_fault_bridge sil/experiment/helix_experiment; do
-    [[ -x $BUILD/$exe ]] || { echo "test_fault_bridge: $BUILD/$exe is not built"; echo "0 passed, 1 failed"; exit 1; }
-done
+# shellcheck source=tests/sil/vcan_test.sh
+. "$(dirname "${BASH_SOURCE[0]}")/vcan_test.sh"  # ROOT, BUILD, OUT, vcan_test_fresh/_require/_boot
+vcan_test_fresh drop crc silence twin_fd twin_classic
+vcan_test_require firmware/app/linux/fc_node sil/nodes/plant_node sil/nodes/can_fault_bridge sil/experiment/helix_experiment
 cat >"$OUT/rows.txt" <<'ROWS'
 drop    lockstep 23 fd      --seed 1 --drop 0.01
 crc     lockstep 8  classic --seed 1 --direction to-fc --corrupt-payload 0.01
 silence realtime 8  fd      --seed 1 --silence-at-s 3 --silence-s 0.3
 ROWS
-t0=$EPOCHREALTIME
-"$ROOT/sil/vcan/with_vcan" --timeout 600 -- "$ROOT/sil/faults/fault_guest.sh" "$OUT" "$BUILD" "$OUT/rows.txt"
-boot_rc=$?
+vcan_test_boot 600 "$ROOT/sil/faults/fault_guest.sh" "$OUT" "$BUILD" "$OUT/rows.txt"
 H=$BUILD/sil/experiment/helix_experiment
 "$H" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 0 --duration 23 \
     --through-can-codec --out "$OUT/twin_fd" >/dev/null
-/usr/bin/python3 - "$OUT" "$boot_rc" "$(/usr/bin/python3 -c "print(round($EPOCHREALTIME - $t0, 1))")" <<'PY'
-import json, os, sys
-out, boot_rc, wall = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-passed = failed = 0
-def check(name, ok, detail=""):
-    global passed, failed
-    passed, failed = passed + bool(ok), failed + (not ok)
-    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
-def load(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return json.load(f)
-    except (OSError, ValueError): return {}
-status = {}
-try:
-    for line in open(os.path.join(out, "guest_status")):
-        k, *v = line.split(); status[k] = [int(x) for x in v]
-except OSError: pass
-print("info: with_vcan exit %d, %.1f s wall" % (boot_rc, wall))
-check("boot: with_vcan ran the rows", boot_rc == 0 and len(status) == 3, "exit %d, rows %s" % (boot_rc, status))
+/usr/bin/python3 - "$OUT" "$boot_rc" "$wall_s" <<'PY'
+import sys
+from vcan_check import begin, check, finish, load, status
+begin(sys.argv)
+check("boot: the guest ran the three rows", len(status) == 3, "rows %s" % status)
+
 def same_flight(row, twin, tol_m=1e-12):
     a = (load(row, "plant_summary.json").get("runs") or [{}])[0]
     b = (load(twin, "summary.json").get("runs") or [{}])[0]
@@ -119,6 +100,5 @@ check("silence: stopped for good: the falling vehicle is never level with a vali
 esc = p.get("esc", {})
 check("silence: the plant's ESCs stopped without commands and resumed", esc.get("timeout_stops", 0) >= 1 and esc.get("resumes", 0) >= 1,
       "stops %s resumes %s" % (esc.get("timeout_stops"), esc.get("resumes")))
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()
 PY

@@ -9,44 +9,24 @@
 #     to come up) and the vehicle comes down to the ground and stays there.
 # Env: FC_SIL_BUILD, FC_SIL_OUT. Last line "N passed, M failed".
 set -u -o pipefail
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-BUILD=${FC_SIL_BUILD:-$ROOT/build/host-release}
-OUT=${FC_SIL_OUT:-$(mktemp -d /tmp/test_node_restart.XXXXXX)}
-mkdir -p "$OUT"
-rm -rf "${OUT:?}"/R "$OUT/guest_status"
-for exe in firmware/app/linux/fc_node sil/nodes/plant_node sil/nodes/ground_station; do
-    [[ -x $BUILD/$exe ]] || { echo "test_node_restart: $BUILD/$exe is not built"; echo "0 passed, 1 failed"; exit 1; }
-done
-t0=$EPOCHREALTIME
-"$ROOT/sil/vcan/with_vcan" --timeout 300 -- "$ROOT/tests/sil/node_restart_guest.sh" "$OUT" "$BUILD"
-boot_rc=$?
-/usr/bin/python3 - "$OUT" "$boot_rc" "$(/usr/bin/python3 -c "print(round($EPOCHREALTIME - $t0, 1))")" <<'PY'
-import json, os, sys
-out, boot_rc, wall = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-passed = failed = 0
-def check(name, ok, detail=""):
-    global passed, failed
-    passed, failed = passed + bool(ok), failed + (not ok)
-    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
-def load(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return json.load(f)
-    except (OSError, ValueError): return {}
-status = {}
-try:
-    for line in open(os.path.join(out, "guest_status")):
-        k, *v = line.split(); status[k] = v
-except OSError: pass
-print("info: with_vcan exit %d, %.1f s wall" % (boot_rc, wall))
-check("boot: with_vcan ran the flight", boot_rc == 0 and "R_fc" in status, "exit %d, %s" % (boot_rc, status))
+# shellcheck source=tests/sil/vcan_test.sh
+. "$(dirname "${BASH_SOURCE[0]}")/vcan_test.sh"  # ROOT, BUILD, OUT, vcan_test_fresh/_require/_boot
+vcan_test_fresh R
+vcan_test_require firmware/app/linux/fc_node sil/nodes/plant_node sil/nodes/ground_station
+vcan_test_boot 300 "$ROOT/tests/sil/node_restart_guest.sh" "$OUT" "$BUILD"
+/usr/bin/python3 - "$OUT" "$boot_rc" "$wall_s" <<'PY'
+import sys
+from vcan_check import begin, check, finish, info, load, status
+begin(sys.argv)
+check("boot: the guest ran the flight to its end", "R_fc" in status, "guest status %s" % status)
 
 # ---- R: the commanded flight's controller killed in hover and restarted
 first, again = load("R", "fc_node.json"), load("R", "restarted", "fc_node.json")
 pr, gs_hover, gs_after = load("R", "plant_node.json"), load("R", "gs_hover.json"), load("R", "gs_after.json")
-check("R: armed and hovering before the kill (ground_station)", status.get("R_gs_hover") == ["0"] and not first,
+check("R: armed and hovering before the kill (ground_station)", status.get("R_gs_hover") == 0 and not first,
       "gs exit %s; killed node's report %s (SIGKILL writes none)" % (status.get("R_gs_hover"), "absent" if not first else "present"))
 check("R: the restarted fc_node came up disarmed and stayed disarmed (no silent re-arm)",
-      status.get("R_gs_after") == ["0"] and again.get("final_mode") == "disarmed" and again.get("flights_started") == 0
+      status.get("R_gs_after") == 0 and again.get("final_mode") == "disarmed" and again.get("flights_started") == 0
       and again.get("closed_loop_ticks") == 0 and again.get("arms") == 0,
       "gs exit %s, final mode %s, flights started %s, closed-loop ticks %s, arms %s, ticks %s" % (
           status.get("R_gs_after"), again.get("final_mode"), again.get("flights_started"), again.get("closed_loop_ticks"),
@@ -55,12 +35,11 @@ g, er = pr.get("ground", {}), pr.get("esc", {})
 # Who stopped the rotors depends on the host: the plant's resends cover 2.1 s of wall time, so a
 # restarted node up within them stops them with its first command, a later one finds them
 # stopped by the ESC timeout (K asserts that timeout).
-print("info: R: rotors stopped by %s" % ("the ESC timeout (%s ms after the last command)" % er.get("stop_after_last_command_ms")
-                                        if er.get("timeout_stops") else "the restarted node's stop commands (within the resends)"))
+info("R: rotors stopped by %s" % ("the ESC timeout (%s ms after the last command)" % er.get("stop_after_last_command_ms")
+                                 if er.get("timeout_stops") else "the restarted node's stop commands (within the resends)"))
 check("R: the vehicle came down to the ground and stays there (the restarted node commands 0 rad/s)",
       g.get("on_ground_at_end") is True and g.get("arrivals", 0) >= 1 and pr.get("plant", {}).get("final_z_m", -1) >= -0.001,
       "on the ground at end %s, arrivals %s, max impact %.2f m/s, final z %.3f m" % (
           g.get("on_ground_at_end"), g.get("arrivals"), g.get("max_impact_speed_m_s", -1), pr.get("plant", {}).get("final_z_m", -1)))
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()
 PY

@@ -20,23 +20,12 @@
 # Env: FC_SIL_BUILD (build dir with fc_node, plant_node, helix_experiment), FC_SIL_OUT.
 # Last line: "N passed, M failed"; exit status non-zero on failure.
 set -u -o pipefail
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$ROOT"
-BUILD=${FC_SIL_BUILD:-}
-if [[ -z $BUILD ]]; then
-    for b in build/host-release build/sil-local; do
-        [[ -x $b/firmware/app/linux/fc_node && -x $b/sil/nodes/plant_node ]] && { BUILD=$ROOT/$b; break; }
-    done
-fi
-[[ -n $BUILD ]] || { echo "test_sil: no build with fc_node and plant_node"; echo "0 passed, 1 failed"; exit 1; }
-OUT=${FC_SIL_OUT:-$(mktemp -d /tmp/test_sil.XXXXXX)}
-mkdir -p "$OUT"
-rm -rf "${OUT:?}"/{a,b1,b2,b3,b4,c1,c2,d,e,f,inproc,twin} "$OUT/guest_status"
-
-t0=$EPOCHREALTIME
-FC_VCAN_INFO=$OUT/vcan.json sil/vcan/with_vcan --timeout 400 -- "$ROOT/tests/sil/sil_guest.sh" "$OUT" "$BUILD"
-boot_rc=$?
-t1=$EPOCHREALTIME
+# shellcheck source=tests/sil/vcan_test.sh
+. "$(dirname "${BASH_SOURCE[0]}")/vcan_test.sh"  # ROOT, BUILD, OUT, vcan_test_fresh/_require/_boot
+cd "$ROOT" || exit 1
+vcan_test_fresh a b1 b2 b3 b4 c1 c2 d e f inproc twin
+vcan_test_require firmware/app/linux/fc_node sil/nodes/plant_node
+FC_VCAN_INFO=$OUT/vcan.json vcan_test_boot 400 "$ROOT/tests/sil/sil_guest.sh" "$OUT" "$BUILD"
 for d in a d; do
     cp "$OUT/vcan.json" "$OUT/$d/vcan.json" 2>/dev/null
     sil/run_sil --merge "$OUT/$d" "$BUILD" || true
@@ -49,27 +38,14 @@ HELIX=$BUILD/sil/experiment/helix_experiment
 "$HELIX" --controllers ppc-ndic-hdo --precisions float --envelopes feasible --log-every 5 --through-can-codec \
   --out "$OUT/twin" >/dev/null
 
-/usr/bin/python3 - "$OUT" "$boot_rc" "$(/usr/bin/python3 -c "print(round($t1 - $t0, 1))")" "${FC_SIL_TRAJ_TOL_MM:-1.0}" <<'PY'
-import csv, json, math, os, sys
-out, boot_rc, wall, tol_mm = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-passed = failed = 0
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok: passed += 1
-    else: failed += 1
-    print(("PASS " if ok else "FAIL ") + name + (": " + detail if detail else ""))
-def load(*p):
-    try:
-        with open(os.path.join(out, *p)) as f: return json.load(f)
-    except (OSError, ValueError): return {}
-status = {}
-try:
-    for line in open(os.path.join(out, "guest_status")):
-        k, v = line.split(); status[k] = int(v)
-except OSError: pass
+/usr/bin/python3 - "$OUT" "$boot_rc" "$wall_s" "${FC_SIL_TRAJ_TOL_MM:-1.0}" <<'PY'
+import csv, math, os, sys
+import vcan_check
+from vcan_check import begin, check, load, status
+tol_mm = float(begin(sys.argv)[0])
+out = vcan_check.out
 vcan = load("vcan.json")
-print("info: with_vcan exit %d, kernel %s, boot %s s, whole test boot %.1f s" % (boot_rc, vcan.get("kernel"), vcan.get("boot_s"), wall))
-check("boot: with_vcan ran the guest script", boot_rc == 0, "exit %d" % boot_rc)
+print("info: kernel %s, boot %s s" % (vcan.get("kernel"), vcan.get("boot_s")))
 
 # ---- (a)
 s = load("a", "summary.json"); run = (s.get("runs") or [{}])[0]
@@ -260,6 +236,5 @@ check("c2: plant counts bad RawCommands", cmd.get("wrong_dlc", 0) >= 1 and cmd.g
       "wrong_dlc %s not_single_frame %s fd %s" % (cmd.get("wrong_dlc"), cmd.get("not_single_frame"), p_c.get("bus", {}).get("rx_fd_dropped")))
 print("info: c2: plant retransmitted %s states, fc answered %s repeated samples, %s late commands"
       % (p_c.get("state_retransmissions"), fc_c.get("repeated_samples_answered"), cmd.get("late")))
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+vcan_check.finish()
 PY

@@ -1,7 +1,9 @@
-"""What the checkers of the scripted vcan tests (check_flight_modes.py, check_parameters.py)
-start and end with: the arguments OUT BOOT_RC WALL_S, the PASS / FAIL lines and their count,
-the files the processes wrote below OUT (JSON, CSV), the guest script's exit codes
-(OUT/guest_status, "name code" a line) and the summary line with the exit status."""
+"""What the checkers of the scripted vcan tests (check_flight_modes.py, check_parameters.py and
+the checkers inside test_sil.sh, test_fault_bridge.sh, test_node_restart.sh) start and end
+with: the arguments OUT BOOT_RC WALL_S, the PASS / FAIL lines and their count, the files the
+processes wrote below OUT (JSON, CSV), the guest script's exit codes (OUT/guest_status,
+"name value..." a line: one value is kept as it is, several as a list; integers as int) and the
+summary line with the exit status."""
 import csv, json, os, sys
 
 out = None
@@ -31,7 +33,9 @@ def begin(argv):
     out, boot_rc, wall = argv[1], int(argv[2]), float(argv[3])
     try:
         for line in open(os.path.join(out, "guest_status")):
-            k, v = line.split(); status[k] = int(v)
+            k, *v = line.split()
+            v = [int(x) if x.lstrip("-").isdigit() else x for x in v]
+            status[k] = v[0] if len(v) == 1 else v
     except OSError: pass
     check("boot: with_vcan ran the guest script", boot_rc == 0, "exit %d, whole test %.1f s wall" % (boot_rc, wall))
     return argv[4:]
