@@ -45,14 +45,49 @@ class FrameStream {
     out.frame.id = in_.take<std::uint32_t>();
     out.frame.length = static_cast<std::uint8_t>(in_.take<std::uint8_t>() % (data_bytes_ + 1));
     for (std::size_t i = 0; i < data_bytes_; ++i) out.frame.data[i] = in_.take<std::uint8_t>();
+    ++frames_;
     return true;
   }
+
+  /// Records read so far (the frames fed, for the frame accounting below).
+  std::uint64_t frames() const { return frames_; }
 
  private:
   FuzzInput& in_;
   std::size_t data_bytes_;
   std::uint64_t time_us_ = 1'000'000;
+  std::uint64_t frames_ = 0;
 };
+
+/// A record as the classic frame the classic receivers take (its length is 0..8 already).
+inline protocol::CanFrame classic_frame(const StreamFrame& sf) {
+  protocol::CanFrame frame;
+  frame.id = sf.frame.id;
+  frame.extended = sf.frame.extended;
+  frame.dlc = sf.frame.length;
+  for (std::size_t i = 0; i < frame.data.size(); ++i) frame.data[i] = sf.frame.data[i];
+  return frame;
+}
+
+/// A classic multi-frame receiver's verdicts (transfers of N frames under the transfer CRC),
+/// as its counters group them for the frame accounting.
+struct TransferVerdicts {
+  std::uint64_t own = 0;          ///< frames counted alone: id, source, DLC, missing start, toggle
+  std::uint64_t whole = 0;        ///< transfers judged whole (N frames): accepted, bad CRC, transfer ID, value
+  std::uint64_t dropped_short = 0;  ///< transfers dropped short (1 to N-1 frames): missing frame, timeout
+  std::uint64_t malformed = 0;    ///< malformed transfers (1 to N frames)
+};
+
+/// Frame accounting: every frame fed is counted alone, or belongs to a transfer that was
+/// counted (N frames for a whole one, 1 to N-1 for one dropped short, 1 to N for a malformed
+/// one), or to the open transfer (0 to N-1 frames).
+inline void check_frame_accounting(std::uint64_t frames, const TransferVerdicts& v, std::uint64_t frames_per_transfer) {
+  const std::uint64_t n = frames_per_transfer;
+  FUZZ_CHECK(frames >= v.own + n * v.whole);
+  const std::uint64_t in_transfers = frames - v.own - n * v.whole;  // dropped ones and the open one
+  FUZZ_CHECK(in_transfers >= v.dropped_short + v.malformed);
+  FUZZ_CHECK(in_transfers <= (n - 1U) * (v.dropped_short + 1U) + n * v.malformed);
+}
 
 /// Appends one record (the generator's side).
 inline void append_record(std::string& out, const protocol::CanAnyFrame& f, std::uint16_t step_us, std::size_t data_bytes,

@@ -15,10 +15,11 @@
 //     [0, 65504] (float16's largest), current NaN or within +-65504, rpm an int18, power
 //     rating <= 127;
 //   - no counter decreases; not_measured_values <= accepted;
-//   - frame accounting: every frame fed is counted on its own (id, source, DLC, missing
-//     start, wrong toggle), or belongs to a transfer that was counted (3 frames for accepted /
-//     bad CRC / transfer ID / unknown ESC index / invalid value, 1-2 for a missing frame or
-//     timeout, 1-3 for a malformed one), or to the open transfer (0-2 frames);
+//   - frame accounting (check_frame_accounting, frame_stream.hpp): every frame fed is
+//     counted on its own (id, source, DLC, missing start, wrong toggle), or belongs to a
+//     transfer that was counted (3 frames for accepted / bad CRC / transfer ID / unknown ESC
+//     index / invalid value, 1-2 for a missing frame or timeout, 1-3 for a malformed one), or
+//     to the open transfer (0-2 frames);
 //   - round trip: an accepted status re-encoded by encode_esc_status with its transfer ID
 //     gives three frames (DLC 8, 8, 3) a fresh receiver accepts, to the same values bit for
 //     bit (a NaN to a NaN: float16 keeps no NaN payload).
@@ -146,17 +147,15 @@ bool feed_esc(EscStatusReceiver& rx, const CanFrame& frame, std::uint64_t t_us, 
   return accepted;
 }
 
-void check_frame_accounting(const EscStatusReceiverCounters& c, std::uint64_t frames) {
-  const std::uint64_t own = std::uint64_t{c.not_extended} + c.unknown_id + c.wrong_source_node + c.wrong_dlc +
-                            c.missing_start + c.wrong_toggle;
-  const std::uint64_t three = std::uint64_t{c.accepted} + c.bad_crc + c.duplicate_transfer_id + c.stale_transfer_id +
-                              c.unknown_esc_index + c.invalid_value;
-  const std::uint64_t short_drops = std::uint64_t{c.missing_frame} + c.transfer_timeout;
-  const std::uint64_t malformed = c.malformed_transfer;
-  FUZZ_CHECK(frames >= own + kEscStatusFrameCount * three);
-  const std::uint64_t in_transfers = frames - own - kEscStatusFrameCount * three;  // dropped ones and the open one
-  FUZZ_CHECK(in_transfers >= short_drops + malformed);
-  FUZZ_CHECK(in_transfers <= (kEscStatusFrameCount - 1U) * (short_drops + 1U) + kEscStatusFrameCount * malformed);
+fc::fuzz::TransferVerdicts verdicts(const EscStatusReceiverCounters& c) {
+  fc::fuzz::TransferVerdicts v;
+  v.own = std::uint64_t{c.not_extended} + c.unknown_id + c.wrong_source_node + c.wrong_dlc + c.missing_start +
+          c.wrong_toggle;
+  v.whole = std::uint64_t{c.accepted} + c.bad_crc + c.duplicate_transfer_id + c.stale_transfer_id +
+            c.unknown_esc_index + c.invalid_value;
+  v.dropped_short = std::uint64_t{c.missing_frame} + c.transfer_timeout;
+  v.malformed = c.malformed_transfer;
+  return v;
 }
 
 std::uint32_t counter_sum(const fc::app::RestartNodeCounters& c) {
@@ -224,16 +223,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Stored stored;
   fc::fuzz::FrameStream stream(in, fc::fuzz::kClassicData);
   fc::fuzz::StreamFrame sf;
-  std::uint64_t frames = 0;
   while (stream.next(sf)) {
-    CanFrame frame;
-    frame.id = sf.frame.id;
-    frame.extended = sf.frame.extended;
-    frame.dlc = sf.frame.length;
-    for (std::size_t i = 0; i < frame.data.size(); ++i) frame.data[i] = sf.frame.data[i];
-    ++frames;
+    const CanFrame frame = fc::fuzz::classic_frame(sf);
     feed_esc(rx, frame, sf.time_us, stored);
-    check_frame_accounting(rx.counters(), frames);
+    fc::fuzz::check_frame_accounting(stream.frames(), verdicts(rx.counters()), kEscStatusFrameCount);
     check_restart(restart, frame, armed);
   }
   return 0;

@@ -146,11 +146,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fc::fuzz::FrameStream stream(in, fc::fuzz::kClassicData);
   fc::fuzz::StreamFrame sf;
   while (stream.next(sf)) {
-    CanFrame frame;
-    frame.id = sf.frame.id;
-    frame.extended = sf.frame.extended;
-    frame.dlc = sf.frame.length;
-    for (std::size_t i = 0; i < frame.data.size(); ++i) frame.data[i] = sf.frame.data[i];
+    const CanFrame frame = fc::fuzz::classic_frame(sf);
     feed_command(rx, frame, sf.time_us, last);
     check_node_status(frame);
   }

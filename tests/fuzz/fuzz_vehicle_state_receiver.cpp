@@ -9,15 +9,16 @@
 //   - the float and the double receiver take the same decisions (same counters);
 //   - no counter decreases; one frame adds 0, 1 or 2 to accepted + rejected() (its own
 //     verdict, and the open transfer it ends);
-//   - frame accounting: every frame fed is counted on its own, or belongs to a transfer
-//     that was counted (3 frames for accepted / bad CRC / transfer-ID / invalid-value,
-//     1-2 for a missing frame or timeout, 1-3 for a malformed one), or to the open
-//     transfer (0-2 frames).
+//   - frame accounting (check_frame_accounting, frame_stream.hpp): every frame fed is
+//     counted on its own, or belongs to a transfer that was counted (3 frames for accepted /
+//     bad CRC / transfer-ID / invalid-value, 1-2 for a missing frame or timeout, 1-3 for a
+//     malformed one), or to the open transfer (0-2 frames).
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
 
+#include "firmware/protocol/vehicle_state_message.hpp"
 #include "firmware/protocol/vehicle_state_receiver.hpp"
 #include "tests/fuzz/frame_stream.hpp"
 
@@ -91,6 +92,16 @@ bool feed(BasicVehicleStateReceiver<T>& rx, const CanFrame& frame, std::uint64_t
   return accepted;
 }
 
+fc::fuzz::TransferVerdicts verdicts(const ReceiverCounters& c) {
+  fc::fuzz::TransferVerdicts v;
+  v.own = std::uint64_t{c.not_extended} + c.unknown_id + c.wrong_source_node + c.wrong_dlc + c.missing_start +
+          c.wrong_toggle;
+  v.whole = std::uint64_t{c.accepted} + c.bad_crc + c.duplicate_transfer_id + c.stale_transfer_id + c.invalid_value;
+  v.dropped_short = std::uint64_t{c.missing_frame} + c.transfer_timeout;
+  v.malformed = c.malformed_transfer;
+  return v;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -104,30 +115,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   BasicVehicleStateReceiver<double> rx_double(config);
   fc::fuzz::FrameStream stream(in, fc::fuzz::kClassicData);
   fc::fuzz::StreamFrame sf;
-  std::uint64_t frames = 0;
   while (stream.next(sf)) {
-    CanFrame frame;
-    frame.id = sf.frame.id;
-    frame.extended = sf.frame.extended;
-    frame.dlc = sf.frame.length;
-    for (std::size_t i = 0; i < frame.data.size(); ++i) frame.data[i] = sf.frame.data[i];
-    ++frames;
+    const CanFrame frame = fc::fuzz::classic_frame(sf);
     const bool a = feed(rx_float, frame, sf.time_us);
     const bool b = feed(rx_double, frame, sf.time_us);
     FUZZ_CHECK(a == b);
     FUZZ_CHECK(same_counters(rx_float.counters(), rx_double.counters()));
-
-    const ReceiverCounters& c = rx_double.counters();
-    const std::uint64_t own = std::uint64_t{c.not_extended} + c.unknown_id + c.wrong_source_node + c.wrong_dlc +
-                              c.missing_start + c.wrong_toggle;
-    const std::uint64_t three = std::uint64_t{c.accepted} + c.bad_crc + c.duplicate_transfer_id + c.stale_transfer_id +
-                                c.invalid_value;
-    const std::uint64_t short_drops = std::uint64_t{c.missing_frame} + c.transfer_timeout;
-    const std::uint64_t malformed = c.malformed_transfer;
-    FUZZ_CHECK(frames >= own + 3 * three);
-    const std::uint64_t in_transfers = frames - own - 3 * three;  // dropped ones and the open one
-    FUZZ_CHECK(in_transfers >= short_drops + malformed);
-    FUZZ_CHECK(in_transfers <= 2 * short_drops + 3 * malformed + 2);
+    fc::fuzz::check_frame_accounting(stream.frames(), verdicts(rx_double.counters()), kVehicleStateFrameCount);
   }
   return 0;
 }
