@@ -45,6 +45,7 @@
 #include "firmware/app/linux/mode_log_record.hpp"
 #include "firmware/app/linux/node_scalar.hpp"
 #include "firmware/app/linux/paper_experiment_program.hpp"
+#include "firmware/app/linux/lockstep_sample_clock.hpp"
 #include "firmware/app/linux/state_input.hpp"
 #include "firmware/app/linux/state_link.hpp"
 #include "firmware/app/linux/state_source_selector.hpp"
@@ -97,9 +98,11 @@ class FcNode {
 
   /// The seam: this tick's state, from the chosen source (truth over CAN or the estimator),
   /// in the controller's scalar (node_scalar.hpp: the identity for float and double).
+  /// Lockstep, after a new source (lockstep_sample_clock.hpp): no state until its first
+  /// valid sample has been ticked on (the held state is the old source's).
   StateInput<T> state_input(std::uint64_t state_us) const {
     const StateInput<WireScalar<T>> in = link_.snapshot(state_us);
-    return StateInput<T>{in.has_state, in.time_us, to_node_state<T>(in.state)};
+    return StateInput<T>{in.has_state && !source_state_lost_, in.time_us, to_node_state<T>(in.state)};
   }
 
   // One flight-controller tick at time now_us (wall clock in real time, the sample clock in
@@ -316,6 +319,8 @@ class FcNode {
   std::uint64_t gap_ticks_without_sample_ = 0;  // lockstep: ticks run through a sample gap
   std::uint64_t lockstep_ticks_ = 0, wait_slices_without_state_ = 0, repeated_answers_ = 0, invalid_sample_ticks_ = 0;
   std::uint64_t last_valid_sample_us_ = 0;
+  LockstepSampleClock sample_clock_{};  // lockstep: the tick clock from the sample times
+  bool source_state_lost_ = false;       // lockstep: a new source's first valid sample not yet ticked on
   bool have_invalid_sample_ = false;
   std::uint64_t invalid_sample_us_ = 0;
   std::uint8_t invalid_sample_transfer_id_ = 0;

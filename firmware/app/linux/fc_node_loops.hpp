@@ -147,18 +147,35 @@ void FcNode<T>::init_node_info() {
 template <typename T>
 int FcNode<T>::run_lockstep() {
   std::uint64_t last_state_wall_us = 0;
-  bool ticked_any = false;
-  std::uint64_t ticked_sample_us = 0;  // the plant's sample time of our last tick
   while (!duration_reached()) {
     drain_logs();
     have_invalid_sample_ = false;
     const std::size_t n = bus_.receive_batch_wait(frames_.data(), timestamps_.data(), frames_.size(), kLockstepSliceUs);
     const bool valid = n > 0 && feed(n);
     if (valid || have_invalid_sample_) {
-      const std::uint64_t sample_us = valid ? link_.latest_sample_time_us() : invalid_sample_us_;
+      // The sample's time on the tick clock: the plant's sample time, or, after a sample
+      // time behind our last tick (a restarted plant), placed after it (a new source).
+      const bool ticked_any = sample_clock_.ticked_any();
+      const std::uint64_t ticked_sample_us = sample_clock_.last_tick_us();
+      const LockstepSampleClock::Placed placed =
+          sample_clock_.place(valid ? link_.latest_sample_time_us() : invalid_sample_us_);
+      const std::uint64_t sample_us = placed.tick_us;
       const std::uint8_t transfer_id = valid ? link_.latest_transfer_id() : invalid_sample_transfer_id_;
       last_state_wall_us = timestamps_[n - 1];
       if (first_state_us_ == 0) first_state_us_ = last_state_wall_us;
+      if (placed.new_source) {
+        // The old source's state is lost on this tick (each program's state-loss rule:
+        // paper-experiment fails safe, the commanded program leaves a flying mode for the
+        // failsafe descent); the new source's state counts from its next sample on.
+        source_state_lost_ = true;
+        if (valid) last_valid_sample_us_ = sample_us;
+        tick(sample_us, last_valid_sample_us_, transfer_id);
+        answer_node_info(sample_us);
+        if (valid) source_state_lost_ = false;
+        sample_clock_.ticked(sample_us);
+        ++lockstep_ticks_;
+        continue;
+      }
       if (ticked_any && sample_us == ticked_sample_us) {
         // The plant sent this sample again (its wait for our command timed out): answer
         // the new transfer ID with the command already computed for it.
@@ -176,8 +193,8 @@ int FcNode<T>::run_lockstep() {
       }
       tick(sample_us, last_valid_sample_us_, transfer_id);
       answer_node_info(sample_us);
-      ticked_any = true;
-      ticked_sample_us = sample_us;
+      if (valid) source_state_lost_ = false;
+      sample_clock_.ticked(sample_us);
       ++lockstep_ticks_;
       continue;
     }

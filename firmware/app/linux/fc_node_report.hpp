@@ -73,10 +73,11 @@ bool FcNode<T>::write_json() {
   }
   (void)std::fprintf(f, " \"state_format\": \"%s\", \"frames_tx\": %llu, \"frames_rx\": %llu, \"frames_rejected\": %u,"
                " \"state_transfers_accepted\": %u, \"repeated_samples\": %u, \"repeated_samples_answered\": %llu,"
-               " \"lockstep_gap_ticks_without_sample\": %llu,\n ",
+               " \"lockstep_gap_ticks_without_sample\": %llu, \"sample_clock_new_sources\": %u,\n ",
                state_format_name(link_.format()), static_cast<unsigned long long>(b.frames_tx),
                static_cast<unsigned long long>(b.frames_rx), link_.rejected(), link_.accepted(), link_.repeated_samples(),
-               static_cast<unsigned long long>(repeated_answers_), static_cast<unsigned long long>(gap_ticks_without_sample_));
+               static_cast<unsigned long long>(repeated_answers_), static_cast<unsigned long long>(gap_ticks_without_sample_),
+               sample_clock_.new_sources());
   link_.write_rejected_json(f);
   (void)std::fprintf(f, ",\n");
   (void)std::fprintf(f, " \"bus\": {\"syscalls\": %llu, \"error_frames\": %llu, \"tx_would_block\": %llu, \"tx_errors\": %llu,"
