@@ -10,12 +10,15 @@ add_subdirectory(campaign)
 
 # The bit-exactness test's host side: the Q31.32 core's recorded helix flight, which
 # tools/target replays on the emulated FPU-less Cortex-M3 (emulated_fixed_replay).
-add_executable(fixed_replay_record target/fixed_replay_record.cpp)
-target_link_libraries(fixed_replay_record PRIVATE fc_core sil_plant fc_warnings)
 # The estimator replay's host side: an estimator-fed flight's CAN frames and commands,
 # which tools/target replays on the emulated Cortex-M4F (emulated_estimator_replay).
-add_executable(estimator_replay_record target/estimator_replay_record.cpp)
-target_link_libraries(estimator_replay_record PRIVATE fc_core fc_protocol sil_plant fc_warnings)
+# tools/target runs the release build's; no test runs them, so the sanitizer build skips them.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  add_executable(fixed_replay_record target/fixed_replay_record.cpp)
+  target_link_libraries(fixed_replay_record PRIVATE fc_core sil_plant fc_warnings)
+  add_executable(estimator_replay_record target/estimator_replay_record.cpp)
+  target_link_libraries(estimator_replay_record PRIVATE fc_core fc_protocol sil_plant fc_warnings)
+endif()
 add_subdirectory(bus_faults)
 if(FC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
