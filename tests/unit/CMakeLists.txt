@@ -34,8 +34,8 @@ target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 # GoogleTest and Eigen parsed once for the 29 units, not once per unit (docs/reliability.md
 # section 7: precompiling them costs about 7 s of CPU, each unit then compiles 0.6-2 s
 # faster). Not for protocol_tests: with GoogleTest precompiled, GCC 12 at -O3 reports a false
-# -Warray-bounds inside libstdc++ in mocap_pose_test.cpp (the header's diagnostics are no
-# longer those of a system header), an error with -Werror.
+# -Warray-bounds inside libstdc++ in mocap_pose_test.cpp, an error with -Werror (without the
+# precompiled header GCC does not report it).
 target_precompile_headers(core_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
 gtest_discover_tests(core_tests)
 
