@@ -35,8 +35,12 @@ target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 # section 7: precompiling them costs about 7 s of CPU, each unit then compiles 0.6-2 s
 # faster). Not for protocol_tests: with GoogleTest precompiled, GCC 12 at -O3 reports a false
 # -Warray-bounds inside libstdc++ in mocap_pose_test.cpp, an error with -Werror (without the
-# precompiled header GCC does not report it).
-target_precompile_headers(core_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
+# precompiled header GCC does not report it). Not with ccache as the launcher (the worktrees'
+# ccache.env): without sloppiness pch_defines,time_macros ccache does not cache a unit that
+# uses a precompiled header, so all 29 would compile on every build of every worktree.
+if(NOT CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  target_precompile_headers(core_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>)
+endif()
 gtest_discover_tests(core_tests)
 
 # --- Onboard estimation (docs/estimation.md): the plant's raw sensors and the estimator,
