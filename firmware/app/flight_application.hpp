@@ -4,7 +4,18 @@
 //
 //   tick(inputs): mode machine update -> if closed loop: reset the controller when a flight
 //   starts, then FlightController::tick(state, reference); otherwise the machine's rotor
-//   command (stopped, idle, or the open-loop descent).
+//   command (stopped, idle, or the open-loop descent). fc_node's single-thread schedule.
+//
+//   The split schedule (the STM32F405 image: attitude side in a 1 kHz interrupt, position loop
+//   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
+//     1 kHz: update_modes(inputs) -> start_flight() when the output says start_flight (the
+//            caller first lets a running position_tick() finish) -> on every
+//            position_divider-th closed-loop tick hand (flight tick, state, reference) to the
+//            position side -> attitude_tick(flight tick, state, output);
+//     deferred: position_tick(flight tick, state, reference).
+//   Run in that order on one thread it gives tick()'s rotor commands bit for bit when the
+//   controller does not average the velocity over the position period (that mean lives in
+//   tick(); the split hands the tick's own sample over), tested in flight_application_split_test.cpp.
 //
 // The authority numbers of the mode machine (tilt, lift limits, vehicle model) are copied
 // from the controller's configuration, so the admission check judges the limits the
@@ -58,6 +69,33 @@ class FlightApplication {
     }
     r.command = controller_.tick(in.state, r.mode.reference);
     return r;
+  }
+
+  // --- The split schedule (see the header).
+  /// The mode machine's tick alone.
+  FlightModeOutput<T> update_modes(const FlightModeInputs<T>& in) { return machine_.update(in); }
+  /// A closed-loop flight starts: the controller starts fresh. No position_tick() may run meanwhile.
+  void start_flight() {
+    controller_.reset();
+    ++flights_started_;
+  }
+  /// The 1 kHz side of one tick: the attitude loop on the position loop's newest setpoint
+  /// (closed loop), on the machine's setpoint (attitude held: no position_tick() may run
+  /// meanwhile), or the machine's rotor command. `flight_tick`: ticks since start_flight().
+  RotorCommand<T> attitude_tick(std::uint64_t flight_tick, const VehicleState<T>& state, const FlightModeOutput<T>& mode) {
+    switch (mode.drive) {
+      case RotorDrive::kClosedLoop:
+        return controller_.attitude_tick(flight_tick, state, mode.reference.yaw_rad);
+      case RotorDrive::kAttitudeHeld:
+        return controller_.attitude_hold_tick(flight_tick, state, mode.attitude_setpoint, mode.yaw_reference_rad);
+      default:
+        return mode.rotor_command;
+    }
+  }
+  /// The deferred side: the position loop for flight tick `flight_tick` (a multiple of the
+  /// position divider) on that tick's state and reference.
+  void position_tick(std::uint64_t flight_tick, const VehicleState<T>& state, const PositionReference<T>& reference) {
+    controller_.position_tick(flight_tick, state, reference);
   }
 
   const FlightModeMachine<T>& machine() const { return machine_; }

@@ -121,8 +121,15 @@ class FlightController {
                                      T yaw_reference_rad) {
     const std::uint64_t k = tick_count_++;
     status_.tick_count = tick_count_;
+    return attitude_hold_tick(k, state, setpoint, yaw_reference_rad);
+  }
+  /// The same for the two-interrupt schedule, at its tick index `tick`. It publishes the
+  /// setpoint itself: the caller guarantees that no position_tick() runs meanwhile (the
+  /// setpoint's hand-off has one writer).
+  RotorCommand<T> attitude_hold_tick(std::uint64_t tick, const VehicleState<T>& state,
+                                     const AttitudeSetpoint<T>& setpoint, T yaw_reference_rad) {
     setpoint_.publish(setpoint);
-    return attitude_tick(k, state, yaw_reference_rad);
+    return attitude_tick(tick, state, yaw_reference_rad);
   }
 
   const FlightControllerStatus<T>& status() const { return status_; }

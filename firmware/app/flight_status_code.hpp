@@ -55,4 +55,22 @@ constexpr protocol::NodeHealth node_health_of(FlightMode mode) {
                                               : protocol::NodeHealth::kOk;
 }
 
+/// A command was judged: its kind and answer, and the answer count advanced (mod 8).
+constexpr void note_answer(FlightStatusCode& s, CommandKind kind, CommandResult result) {
+  s.last_command = kind;
+  s.last_result = result;
+  s.answer_count = static_cast<std::uint8_t>((s.answer_count + 1U) & 7U);
+}
+
+/// The NodeStatus of a flight controller node: `uptime_us` since its boot (or restart), the
+/// health of its mode, operational, the status code above.
+constexpr protocol::NodeStatusMessage flight_node_status(const FlightStatusCode& s, std::uint64_t uptime_us) {
+  protocol::NodeStatusMessage m;
+  m.uptime_s = static_cast<std::uint32_t>(uptime_us / 1'000'000U);
+  m.health = node_health_of(s.mode);
+  m.mode = protocol::NodeMode::kOperational;
+  m.vendor_specific_status_code = pack_flight_status(s);
+  return m;
+}
+
 }  // namespace fc::app

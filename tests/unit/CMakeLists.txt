@@ -48,6 +48,8 @@ gtest_discover_tests(estimation_tests)
 # the long-flight reference phase.
 add_executable(flight_mode_tests
   esc_health_test.cpp
+  flight_application_split_test.cpp
+  flight_command_link_test.cpp
   flight_mode_admission_test.cpp
   flight_mode_arming_test.cpp
   flight_mode_brake_test.cpp

@@ -27,15 +27,14 @@
 #include <memory>
 
 #include "firmware/app/controller_log_record.hpp"
-#include "firmware/app/esc_health_monitor.hpp"
+#include "firmware/app/esc_status_link.hpp"
 #include "firmware/app/flight_application.hpp"
-#include "firmware/app/flight_command_from_bus.hpp"
+#include "firmware/app/flight_command_link.hpp"
 #include "firmware/app/flight_status_code.hpp"
 #include "firmware/app/linux/mode_log_record.hpp"
 #include "firmware/app/linux/node_scalar.hpp"
 #include "firmware/app/linux/state_input.hpp"
 #include "firmware/app/spsc_ring.hpp"
-#include "firmware/protocol/esc_status_receiver.hpp"
 #include "firmware/protocol/flight_command.hpp"
 #include "firmware/protocol/node_status.hpp"
 
@@ -67,13 +66,7 @@ class CommandedProgram {
   /// complete status updates the ESC monitor at `now_us` (the tick clock). False for a frame
   /// of another type.
   bool offer_esc_status(const protocol::CanFrame& frame, std::uint64_t receive_wall_us, std::uint64_t now_us) {
-    const protocol::CanIdFields id = protocol::decode_can_id(frame.id);
-    if (!frame.extended || !id.fits_29_bits || id.service_not_message || id.data_type_id != protocol::kEscStatusDataTypeId) {
-      return false;
-    }
-    protocol::EscStatusMessage m;
-    if (esc_receiver_.accept(frame, receive_wall_us, m)) esc_monitor_.on_status(m, now_us);
-    return true;
+    return esc_link_.offer_frame(frame, receive_wall_us, now_us);
   }
 
   /// RestartNode accepted: everything a boot starts fresh (see the header); the caller then
@@ -87,13 +80,14 @@ class CommandedProgram {
     // Rebuilt in place as at boot: it holds atomics (latest_value.hpp), so it has no assignment.
     std::destroy_at(&app_);
     std::construct_at(&app_);
-    receiver_ = protocol::FlightCommandReceiver{protocol::kFlightControllerNodeId, protocol::kGroundStationNodeId};
-    queue_head_ = queue_count_ = 0;
-    has_link_ = false;
-    link_time_us_ = 0;
+    // The command link starts again (its receiver's frame counts with it, as before the link
+    // was shared); the heartbeat and queue-overflow counts are kept for fc_node.json.
+    heartbeats_before_restarts_ += link_.heartbeats();
+    overflows_before_restarts_ += link_.queue_overflows();
+    link_ = FlightCommandLink<T>{};
     status_ = FlightStatusCode{};
     closed_loop_tick_ = 0;
-    esc_monitor_ = EscHealthMonitor{};
+    esc_link_.restart_monitor();
     esc_reporting_ = false;
     uptime_origin_us_ = now_us;
     uptime_started_ = true;
@@ -115,31 +109,13 @@ class CommandedProgram {
   /// A frame with the FlightCommand's data type: decoded (refusals counted per reason) and,
   /// if accepted, queued. Returns false for a frame of another type (not ours to judge).
   bool offer_frame(const protocol::CanFrame& frame, std::uint64_t receive_wall_us) {
-    if (!is_flight_command_frame(frame)) return false;
-    protocol::FlightCommandMessage m;
-    if (!receiver_.accept(frame, receive_wall_us, m)) return true;
-    Pending p;
-    p.command = to_flight_command<T>(m);
-    p.received_wall_us = receive_wall_us;
-    if (p.command.kind == CommandKind::kKill) {
-      queue_count_ = 0;  // nothing queued before a kill is still wanted
-      queue_head_ = 0;
-    }
-    if (queue_count_ == queue_.size()) {
-      ++queue_overflows_;  // the oldest stays: commands are judged in the order sent
-      return true;
-    }
-    queue_[(queue_head_ + queue_count_) % queue_.size()] = p;
-    ++queue_count_;
-    return true;
+    return link_.offer_frame(frame, receive_wall_us);
   }
 
   static bool is_flight_command_frame(const protocol::CanFrame& frame) {
-    const protocol::CanIdFields id = protocol::decode_can_id(frame.id);
-    return frame.extended && id.fits_29_bits && !id.service_not_message &&
-           id.data_type_id == protocol::kFlightCommandDataTypeId;
+    return FlightCommandLink<T>::is_flight_command_frame(frame);
   }
-  bool has_pending_command() const { return queue_count_ > 0; }
+  bool has_pending_command() const { return link_.has_pending_command(); }
 
   struct TickOutput {
     RotorCommand<float> command{};
@@ -153,24 +129,12 @@ class CommandedProgram {
     mi.state_time_us = in.time_us;
     mi.state = in.state;
     mi.position_dead_reckoned_us = in.position_dead_reckoned_us;
-    std::uint64_t received_wall_us = 0;
-    while (queue_count_ > 0) {
-      const Pending p = queue_[queue_head_];
-      queue_head_ = (queue_head_ + 1) % queue_.size();
-      --queue_count_;
-      has_link_ = true;
-      link_time_us_ = now_us;
-      if (p.command.kind == CommandKind::kNone) {
-        ++heartbeats_;
-        continue;
-      }
-      mi.command = p.command;
-      received_wall_us = p.received_wall_us;
-      break;
-    }
-    mi.has_link = has_link_;
-    mi.link_time_us = link_time_us_;
-    const EscHealth esc = esc_monitor_.evaluate(now_us);
+    const typename FlightCommandLink<T>::Taken taken = link_.take(now_us);
+    mi.command = taken.command;
+    const std::uint64_t received_wall_us = taken.received_us;
+    mi.has_link = link_.has_link();
+    mi.link_time_us = link_.link_time_us();
+    const EscHealth esc = esc_link_.evaluate(now_us);
     health_.escs_reporting = esc.reporting;
     health_.esc_errors_steady = esc.errors_steady;
     mi.health = health_;
@@ -180,9 +144,7 @@ class CommandedProgram {
     TickOutput out;
     for (std::size_t i = 0; i < 4; ++i) out.command.rotor_speed_rad_s[i] = node_scalar_to_float(r.command.rotor_speed_rad_s[i]);
     if (mi.command.kind != CommandKind::kNone) {
-      status_.last_command = mi.command.kind;
-      status_.last_result = r.mode.command_result;
-      status_.answer_count = static_cast<std::uint8_t>((status_.answer_count + 1U) & 7U);
+      note_answer(status_, mi.command.kind, r.mode.command_result);
       out.answered = true;
       if (answers_count_ < answers_.size()) {
         answers_[answers_count_++] = Answer{now_us, received_wall_us, mi.command.kind, r.mode.command_result, before,
@@ -218,12 +180,7 @@ class CommandedProgram {
 
   /// The NodeStatus this node sends at now_us (uptime on the tick's clock).
   protocol::NodeStatusMessage node_status(std::uint64_t now_us) const {
-    protocol::NodeStatusMessage s;
-    s.uptime_s = static_cast<std::uint32_t>((now_us > uptime_origin_us_ ? now_us - uptime_origin_us_ : 0U) / 1'000'000U);
-    s.health = node_health_of(status_.mode);
-    s.mode = protocol::NodeMode::kOperational;
-    s.vendor_specific_status_code = pack_flight_status(status_);
-    return s;
+    return flight_node_status(status_, now_us > uptime_origin_us_ ? now_us - uptime_origin_us_ : 0U);
   }
 
   FlightMode mode() const { return app_.machine().mode(); }
@@ -239,7 +196,8 @@ class CommandedProgram {
                  " \"kills\": %u, \"arms\": %u, \"heartbeats\": %u, \"command_queue_overflows\": %u,"
                  " \"time_reversals\": %u,\n",
                  static_cast<unsigned long long>(ticks_), static_cast<unsigned long long>(closed_loop_ticks_),
-                 flights_before_restarts_ + app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms, heartbeats_, queue_overflows_,
+                 flights_before_restarts_ + app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms,
+                 heartbeats_before_restarts_ + link_.heartbeats(), overflows_before_restarts_ + link_.queue_overflows(),
                  c.time_reversals);
     (void)std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": false, \"crystal_running\": true,"
                  " \"watchdog_reset_unacknowledged\": false,"
@@ -255,7 +213,7 @@ class CommandedProgram {
         "not_for_this_node", "unknown_kind", "unknown_reference", "invalid_position", "retransmission"};
     for (std::size_t i = 0; i < protocol::kFlightCommandDecodeStatusCount; ++i) {
       (void)std::fprintf(f, "%s\"%s\": %u", i ? ", " : "", kFrameStatus[i],
-                   receiver_.count(static_cast<protocol::FlightCommandDecodeStatus>(i)));
+                   link_.receiver().count(static_cast<protocol::FlightCommandDecodeStatus>(i)));
     }
     (void)std::fprintf(f, "},\n \"commands\": [");
     for (std::size_t i = 0; i < answers_count_; ++i) {
@@ -277,10 +235,6 @@ class CommandedProgram {
 
  private:
   static constexpr float kNoValue = __builtin_nanf("");
-  struct Pending {
-    FlightCommand<T> command{};
-    std::uint64_t received_wall_us = 0;
-  };
   struct Answer {
     std::uint64_t at_us, received_wall_us;
     CommandKind kind;
@@ -323,8 +277,9 @@ class CommandedProgram {
   }
 
   void write_esc_json(std::FILE* f) const {
-    const protocol::EscStatusReceiverCounters& c = esc_receiver_.counters();
-    const EscHealthConfig& k = esc_monitor_.config();
+    const protocol::EscStatusReceiverCounters& c = esc_link_.receiver().counters();
+    const EscHealthMonitor& esc_monitor = esc_link_.monitor();
+    const EscHealthConfig& k = esc_monitor.config();
     char first_loss[32] = "null";  // absent, not zero, when there was none
     if (esc_losses_in_flight_ > 0) {
       (void)std::snprintf(first_loss, sizeof first_loss, "%.3f", static_cast<double>(first_esc_loss_in_flight_us_) * 1e-6);
@@ -335,10 +290,10 @@ class CommandedProgram {
                  " \"error_count_resets\": %u, \"restarts\": %u,\n  \"per_esc\": [",
                  static_cast<double>(k.status_timeout_us) * 1e-6, static_cast<double>(k.error_window_us) * 1e-6,
                  esc_losses_in_flight_, first_loss, static_cast<unsigned long long>(armed_ticks_without_esc_status_),
-                 esc_monitor_.error_rises(), esc_monitor_.error_count_resets(), restarts_);
+                 esc_monitor.error_rises(), esc_monitor.error_count_resets(), restarts_);
     for (std::size_t i = 0; i < EscHealthMonitor::kEscs; ++i) {
       (void)std::fprintf(f, "%s{\"statuses\": %u, \"error_count\": %u, \"rpm\": %d}", i ? ", " : "",
-                   esc_monitor_.statuses(i), esc_monitor_.error_count(i), esc_monitor_.rpm(i));
+                   esc_monitor.statuses(i), esc_monitor.error_count(i), esc_monitor.rpm(i));
     }
     (void)std::fprintf(f, "],\n  \"frames\": {\"accepted\": %u, \"not_measured_values\": %u, \"not_extended\": %u,"
                  " \"unknown_id\": %u, \"wrong_source_node\": %u, \"wrong_dlc\": %u, \"missing_start\": %u,"
@@ -379,10 +334,9 @@ class CommandedProgram {
   }
 
   FlightApplication<T> app_{};
-  protocol::FlightCommandReceiver receiver_{protocol::kFlightControllerNodeId, protocol::kGroundStationNodeId};
+  FlightCommandLink<T> link_{};
   HealthInputs health_{};
-  protocol::EscStatusReceiver esc_receiver_{};
-  EscHealthMonitor esc_monitor_{};
+  EscStatusLink esc_link_{};
   bool esc_reporting_ = false;
   std::uint32_t esc_losses_in_flight_ = 0, restarts_ = 0;
   std::uint64_t armed_ticks_without_esc_status_ = 0, first_esc_loss_in_flight_us_ = 0;
@@ -390,11 +344,7 @@ class CommandedProgram {
   bool uptime_started_ = false;
   FlightModeCounters counters_before_restarts_{};
   std::uint32_t flights_before_restarts_ = 0;
-  std::array<Pending, 8> queue_{};
-  std::size_t queue_head_ = 0, queue_count_ = 0;
-  std::uint32_t queue_overflows_ = 0, heartbeats_ = 0;
-  bool has_link_ = false;
-  std::uint64_t link_time_us_ = 0;
+  std::uint32_t overflows_before_restarts_ = 0, heartbeats_before_restarts_ = 0;
   FlightStatusCode status_{};
   std::uint64_t position_divider_ = 5;
   std::uint64_t closed_loop_tick_ = 0, closed_loop_ticks_ = 0, ticks_ = 0;

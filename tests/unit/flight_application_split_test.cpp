@@ -1,0 +1,146 @@
+// FlightApplication's split schedule (the flight image's two interrupts) against tick() (fc_node's
+// single thread): run in order on one thread, the two give the same rotor commands bit for bit,
+// over a whole commanded flight (arm, takeoff, hover, a helix, land) and a state outage; and the
+// split side starts a flight exactly when the mode machine says so.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <memory>
+
+#include "firmware/app/flight_application.hpp"
+#include "tests/unit/flight_mode_test_support.hpp"
+
+namespace fc::app {
+namespace {
+
+using mode_test::command;
+using mode_test::healthy;
+using mode_test::start;
+using mode_test::takeoff_to;
+
+template <typename T>
+struct SplitRun {
+  std::unique_ptr<FlightApplication<T>> single = std::make_unique<FlightApplication<T>>();
+  std::unique_ptr<FlightApplication<T>> split = std::make_unique<FlightApplication<T>>();
+  std::uint64_t flight_tick = 0;
+  std::uint64_t now_us = 1'000'000;
+  VehicleState<T> state{};
+  bool state_alive = true;
+  std::uint64_t state_time_us = 0;
+  std::uint64_t divider = 5;
+  std::uint64_t mismatches = 0;
+  std::uint64_t closed_loop_ticks = 0;
+
+  explicit SplitRun(const FlightControllerConfig<T>& config) {
+    EXPECT_EQ(single->configure(config, FlightModeConfig<T>{}, {}), FlightApplication<T>::ConfigureResult::kOk);
+    EXPECT_EQ(split->configure(config, FlightModeConfig<T>{}, {}), FlightApplication<T>::ConfigureResult::kOk);
+    divider = static_cast<std::uint64_t>(config.position_divider);
+  }
+
+  FlightModeOutput<T> tick(const FlightCommand<T>& c = FlightCommand<T>{}) {
+    now_us += 1000;
+    if (state_alive) state_time_us = now_us;
+    FlightModeInputs<T> in;
+    in.now_us = now_us;
+    in.has_state = true;
+    in.state_time_us = state_time_us;
+    in.state = state;
+    in.has_link = true;
+    in.link_time_us = now_us;
+    in.health = healthy();
+    in.command = c;
+    const auto a = single->tick(in);
+    const FlightModeOutput<T> mode = split->update_modes(in);
+    if (mode.start_flight) {
+      split->start_flight();
+      flight_tick = 0;
+    }
+    if (mode.drive == RotorDrive::kClosedLoop && flight_tick % divider == 0U) {
+      split->position_tick(flight_tick, in.state, mode.reference);
+    }
+    const RotorCommand<T> b = split->attitude_tick(flight_tick, in.state, mode);
+    if (mode.drive == RotorDrive::kClosedLoop) {
+      ++flight_tick;
+      ++closed_loop_ticks;
+    }
+    EXPECT_EQ(a.mode.mode, mode.mode);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!(a.command.rotor_speed_rad_s[i] == b.rotor_speed_rad_s[i])) ++mismatches;
+    }
+    // The vehicle follows the reference (plausible, smooth input for the controller).
+    if (mode.drive == RotorDrive::kClosedLoop) {
+      for (int i = 0; i < 3; ++i) {
+        state.position_m[static_cast<std::size_t>(i)] = mode.reference.position_m[i];
+        state.velocity_m_s[static_cast<std::size_t>(i)] = mode.reference.velocity_m_s[i];
+      }
+      state.euler_rad[2] = mode.reference.yaw_rad;
+      if (state.position_m[2] > T(0)) {  // the ground holds it up (z down)
+        state.position_m[2] = T(0);
+        state.velocity_m_s[2] = T(0);
+      }
+    }
+    return mode;
+  }
+  void run(int ticks) {
+    for (int i = 0; i < ticks; ++i) tick();
+  }
+};
+
+template <typename T>
+void fly_and_compare(const FlightControllerConfig<T>& config) {
+  SplitRun<T> r(config);
+  r.run(100);
+  ASSERT_EQ(r.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(r.tick(takeoff_to(T(1))).command_result, CommandResult::kAccepted);
+  for (int i = 0; i < 20'000 && r.split->machine().mode() != FlightMode::kHover; ++i) r.tick();
+  ASSERT_EQ(r.split->machine().mode(), FlightMode::kHover);
+  r.run(500);
+  ASSERT_EQ(r.tick(start<T>(ReferenceKind::kHelix)).command_result, CommandResult::kAccepted);
+  r.run(3000);
+  ASSERT_EQ(r.tick(command<T>(CommandKind::kLand)).command_result, CommandResult::kAccepted);
+  for (int i = 0; i < 20'000 && r.split->machine().mode() != FlightMode::kDisarmed; ++i) r.tick();
+  EXPECT_EQ(r.split->machine().mode(), FlightMode::kDisarmed);
+  EXPECT_GT(r.closed_loop_ticks, 5000U);
+  EXPECT_EQ(r.mismatches, 0U);
+  EXPECT_EQ(r.split->flights_started(), 1U);
+  EXPECT_EQ(r.single->flights_started(), 1U);
+  // A state outage in hover: failsafe descent, recovery to a land, which starts a new flight.
+  ASSERT_EQ(r.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(r.tick(takeoff_to(T(1))).command_result, CommandResult::kAccepted);
+  for (int i = 0; i < 20'000 && r.split->machine().mode() != FlightMode::kHover; ++i) r.tick();
+  r.state_alive = false;
+  r.run(100);
+  EXPECT_EQ(r.split->machine().mode(), FlightMode::kFailsafeDescent);
+  r.state_alive = true;
+  r.run(1000);
+  EXPECT_EQ(r.split->machine().mode(), FlightMode::kLand);
+  EXPECT_EQ(r.split->flights_started(), 3U);  // the second takeoff and the recovered land
+  EXPECT_EQ(r.single->flights_started(), 3U);
+  EXPECT_EQ(r.mismatches, 0U);
+}
+
+TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitDouble) { fly_and_compare(FlightControllerConfig<double>::paper()); }
+
+TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFloatImageConfiguration) {
+  // The flight image's configuration (firmware/app/stm32f405/flight_loops.cpp).
+  FlightControllerConfig<float> c = FlightControllerConfig<float>::paper();
+  c.position_law = PositionLawKind::kPpcNdicHdo;
+  c.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
+  fly_and_compare(c);
+}
+
+TEST(FlightApplicationSplit, AttitudeSideGivesTheMachinesCommandOutsideTheClosedLoop) {
+  auto app = std::make_unique<FlightApplication<float>>();
+  ASSERT_EQ(app->configure(FlightControllerConfig<float>::paper(), FlightModeConfig<float>{}, {}),
+            FlightApplication<float>::ConfigureResult::kOk);
+  FlightModeOutput<float> idle;
+  idle.drive = RotorDrive::kIdle;
+  idle.rotor_command.rotor_speed_rad_s.fill(60.0F);
+  const RotorCommand<float> c = app->attitude_tick(0, VehicleState<float>{}, idle);
+  for (float w : c.rotor_speed_rad_s) EXPECT_EQ(w, 60.0F);
+  FlightModeOutput<float> stopped;
+  for (float w : app->attitude_tick(0, VehicleState<float>{}, stopped).rotor_speed_rad_s) EXPECT_EQ(w, 0.0F);
+}
+
+}  // namespace
+}  // namespace fc::app
