@@ -73,4 +73,26 @@ constexpr protocol::NodeStatusMessage flight_node_status(const FlightStatusCode&
   return m;
 }
 
+/// When a flight controller node sends its NodeStatus, on its tick clock: at its first tick,
+/// then every kNodeStatusPeriodUs (after a gap in the clock: a period after the tick that ends
+/// it), and besides at once with each answer to a command (not moving the 1 Hz schedule).
+class NodeStatusSchedule {
+ public:
+  /// Whether to send one at this tick.
+  constexpr bool send_now(std::uint64_t now_us, bool answered) {
+    const bool due = !started_ || now_us >= next_us_;
+    if (!due) return answered;
+    next_us_ = (started_ ? next_us_ : now_us) + protocol::kNodeStatusPeriodUs;
+    if (next_us_ <= now_us) next_us_ = now_us + protocol::kNodeStatusPeriodUs;
+    started_ = true;
+    return true;
+  }
+  /// A restarted node sends on its next tick.
+  constexpr void restart() { started_ = false; }
+
+ private:
+  bool started_ = false;
+  std::uint64_t next_us_ = 0;
+};
+
 }  // namespace fc::app

@@ -47,6 +47,7 @@ gtest_discover_tests(estimation_tests)
 # Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
 # the long-flight reference phase.
 add_executable(flight_mode_tests
+  board_health_test.cpp
   esc_health_test.cpp
   flight_application_split_test.cpp
   flight_command_link_test.cpp

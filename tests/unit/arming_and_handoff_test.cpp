@@ -77,6 +77,27 @@ TEST(Handoff, TripleBufferReportsOnlyFreshValues) {
   EXPECT_FALSE(b.read_fresh(out));
 }
 
+TEST(Handoff, TripleBufferInPlaceNeverHandsTheWriterTheReadersSlot) {
+  TripleBuffer<int> b;
+  EXPECT_EQ(b.read_fresh(), nullptr);
+  b.back() = 5;
+  b.publish_back();
+  const int* r = b.read_fresh();
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(*r, 5);
+  // Two writes while the reader holds its slot: neither touches it.
+  for (int v : {7, 8}) {
+    EXPECT_NE(&b.back(), r);
+    b.back() = v;
+    b.publish_back();
+  }
+  EXPECT_EQ(*r, 5);
+  const int* newest = b.read_fresh();
+  ASSERT_NE(newest, nullptr);
+  EXPECT_EQ(*newest, 8);
+  EXPECT_EQ(b.read_fresh(), nullptr);
+}
+
 TEST(Handoff, SpscRingIsFifoAndCountsOverflowAcrossIndexWrap) {
   fc::SpscRing<int, 4> ring;
   int out = 0;

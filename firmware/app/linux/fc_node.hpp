@@ -136,13 +136,7 @@ class FcNode {
 
   /// NodeStatus on the tick's clock: every second, and at once with an answer.
   void publish_status(std::uint64_t now_us, bool answered) {
-    const bool due = !status_sent_ || now_us >= next_status_us_;
-    if (!due && !answered) return;
-    if (due) {
-      next_status_us_ = (status_sent_ ? next_status_us_ : now_us) + fc::protocol::kNodeStatusPeriodUs;
-      if (next_status_us_ <= now_us) next_status_us_ = now_us + fc::protocol::kNodeStatusPeriodUs;  // after a gap
-      status_sent_ = true;
-    }
+    if (!status_schedule_.send_now(now_us, answered)) return;
     const fc::protocol::CanFrame f =
         fc::protocol::encode_node_status(commanded_.node_status(now_us), status_tid_, fc::protocol::kFlightControllerNodeId);
     status_tid_ = fc::protocol::next_transfer_id(status_tid_);  // per data type and node
@@ -241,7 +235,7 @@ class FcNode {
       commanded_.configure(boot_config_);
     }
     status_tid_ = 0;  // a booting node's transfer IDs start at 0; NodeStatus goes out on the next tick
-    status_sent_ = false;
+    status_schedule_.restart();
   }
 
   // The parameter services (fc_node_parameter_requests.hpp), between ticks.
@@ -306,8 +300,8 @@ class FcNode {
   std::uint64_t flight_ticks_target_ = 0;
   std::uint8_t own_transfer_id_ = 0;
   std::uint8_t status_tid_ = 0;
-  bool status_sent_ = false;
-  std::uint64_t next_status_us_ = 0, node_status_sent_ = 0, node_status_not_sent_ = 0;
+  NodeStatusSchedule status_schedule_{};
+  std::uint64_t node_status_sent_ = 0, node_status_not_sent_ = 0;
   fc::protocol::NodeInfo node_info_{};
   std::uint8_t info_requester_ = 0, info_transfer_id_ = 0;
   std::uint64_t info_requests_ = 0, info_responses_ = 0;

@@ -48,6 +48,7 @@ add_custom_command(TARGET flight_stm32f405 POST_BUILD
 #     -icount shift=0 -kernel build/stm32f405/firmware/app/stm32f405/flight_netduinoplus2_smoke.elf
 fc_image(flight_netduinoplus2_smoke netduinoplus2_memory.ld
   smoke/smoke_vehicle_link.cpp
+  smoke/smoke_ground_station.cpp
   vehicle_state_input.cpp
   smoke/smoke_idle.cpp
   ${PROJECT_SOURCE_DIR}/tests/target/semihosting.cpp)

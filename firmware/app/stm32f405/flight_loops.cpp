@@ -3,13 +3,10 @@
 #include <atomic>
 #include <cstdint>
 
-#include "firmware/app/stm32f405/arming.hpp"
 #include "firmware/app/stm32f405/flight_status.hpp"
 #include "firmware/app/stm32f405/static_object.hpp"
 #include "firmware/app/stm32f405/triple_buffer.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
-#include "firmware/guidance/helix_trajectory.hpp"
-#include "firmware/math/scalar_math.hpp"
 #include "hal/interfaces/tick_source.hpp"
 #include "hal/stm32f405/tick_timer.hpp"
 #include "hal/stm32f405/watchdog.hpp"
@@ -19,69 +16,82 @@ namespace {
 
 namespace hal = fc::hal::stm32f405;
 
-struct StateSnapshot {
+/// What the 1 kHz side hands the position loop: the tick's flight index, state and reference.
+struct PositionRequest {
   std::uint64_t flight_tick = 0;
   VehicleState<float> state{};
+  PositionReference<float> reference{};
 };
 
-__attribute__((section(".ccm_bss"))) StaticObject<FlightController<float>> g_controller;
+__attribute__((section(".ccm_bss"))) StaticObject<FlightApplication<float>> g_app;
 __attribute__((section(".ccm_bss"))) StaticObject<FlightControllerConfig<float>> g_config;
+__attribute__((section(".ccm_bss"))) StaticObject<FlightModeConfig<float>> g_mode_config;
+__attribute__((section(".ccm_bss"))) StaticObject<ReferenceTrajectory<float>::Params> g_reference_shapes;
 // Not in .ccm_bss: its constant initialiser (slot indices 0, 1, 2) must be loaded.
-TripleBuffer<StateSnapshot> g_snapshot;
-constexpr HelixTrajectory<float> kHelix{};
-constexpr RotorCommand<float> kStopCommand{};  // 0 rad/s on every rotor
+TripleBuffer<PositionRequest> g_position_request;
+// The tick's inputs and the machine's output: 1 kHz interrupt only; static, not on its stack.
+FlightModeInputs<float> g_inputs;
+FlightModeOutput<float> g_mode;
 
 bool g_configured = false;  // written before the tick starts
-ArmingStateMachine g_arming;
-bool g_flying = false;  // a flight has started since the last arming
-std::uint64_t g_flight_start_tick = 0;
+bool g_flying = false;          ///< a closed-loop flight has started and the controller flies it
+bool g_start_pending = false;   ///< the machine started a flight; waiting for the position run to finish
+std::uint64_t g_flight_tick = 0;  ///< ticks since the flight started (the controller's clock)
 std::uint64_t g_position_divider = 5;
-float g_period_s = 0.001F;
+RotorCommand<float> g_last_command{};  // 0 rad/s on every rotor until the first tick
+NodeStatusSchedule g_status_schedule;
 /// Flight tick (low 32 bits) of the last completed position run: the position
 /// interrupt's only output besides the controller's own hand-off.
 std::atomic<std::uint32_t> g_position_done_tick{0};
 
-bool all_finite(const VehicleState<float>& s) {
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!math::is_finite(s.position_m[i]) || !math::is_finite(s.velocity_m_s[i]) || !math::is_finite(s.euler_rad[i]) ||
-        !math::is_finite(s.body_rate_rad_s[i])) {
-      return false;
-    }
-  }
-  return true;
-}
-
-float flight_time_s(std::uint64_t flight_tick) { return static_cast<float>(flight_tick) * g_period_s; }
-
-/// Armed: run this tick of the flight (starting it if needed). Returns the command.
-RotorCommand<float> fly(std::uint64_t tick_index, const VehicleState<float>& state, AttitudeLoopStatus& st) {
+/// The rotors' command for this tick from the machine's output.
+RotorCommand<float> run_rotors(const FlightModeOutput<float>& mode, const VehicleState<float>& state,
+                               AttitudeLoopStatus& st) {
   auto& timer = hal::tick_timer();
-  if (!g_flying) {
+  const bool controller_drives = mode.drive == RotorDrive::kClosedLoop || mode.drive == RotorDrive::kAttitudeHeld;
+  if (!controller_drives) {
+    g_flying = false;
+    g_start_pending = false;
+    if (mode.drive == RotorDrive::kOpenLoop) ++st.open_loop_ticks;
+    return mode.rotor_command;
+  }
+  if (mode.start_flight || !g_flying) g_start_pending = true;
+  if (g_start_pending) {
     if (timer.deferred_busy()) {  // the last flight's position run: let it finish first
       ++st.flight_start_deferrals;
-      return kStopCommand;
+      return g_last_command;
     }
-    g_controller.get().reset();
-    g_flight_start_tick = tick_index;
+    g_app.get().start_flight();
+    g_flight_tick = 0;
     g_position_done_tick.store(0, std::memory_order_relaxed);
     g_flying = true;
-    ++st.flights_started;
+    g_start_pending = false;
   }
-  const std::uint64_t k = tick_index - g_flight_start_tick;
-  if (k % g_position_divider == 0U) {
+  const std::uint64_t k = g_flight_tick;
+  if (mode.drive == RotorDrive::kAttitudeHeld && timer.deferred_busy()) {
+    // The held setpoint and the position loop's share one single-writer hand-off.
+    ++st.attitude_hold_deferrals;
+    return g_last_command;
+  }
+  ++g_flight_tick;
+  if (mode.drive == RotorDrive::kClosedLoop && k % g_position_divider == 0U) {
     if (timer.deferred_busy()) ++st.position_overruns;
-    g_snapshot.publish(StateSnapshot{k, state});
+    PositionRequest& request = g_position_request.back();
+    request.flight_tick = k;
+    request.state = state;
+    request.reference = mode.reference;
+    g_position_request.publish_back();
     timer.request_deferred();
   }
   ++st.attitude_runs;
-  return g_controller.get().attitude_tick(k, state, kHelix.sample(flight_time_s(k)).yaw_rad);
+  return g_app.get().attitude_tick(k, state, mode);
 }
 
-/// The kick says "the loops are alive": this tick ran to here, and when flying the
-/// position loop has completed within the last kPositionStallTicks.
-bool loops_alive(std::uint64_t tick_index) {
-  if (!g_flying) return true;
-  const auto k = static_cast<std::uint32_t>(tick_index - g_flight_start_tick);
+/// The kick says "the loops are alive": this tick ran to here, and when the closed loop flies
+/// the position loop has completed within the last kPositionStallTicks.
+bool loops_alive(const FlightModeOutput<float>& mode) {
+  if (!g_flying || mode.drive != RotorDrive::kClosedLoop) return true;
+  const auto k = static_cast<std::uint32_t>(g_flight_tick);
   return k - g_position_done_tick.load(std::memory_order_acquire) <= kPositionStallTicks;
 }
 
@@ -94,18 +104,20 @@ void apply_flight_configuration(FlightControllerConfig<float>& config) {
   config.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
 }
 
-FlightController<float>::ConfigureResult prepare_flight_loops() {
-  FlightController<float>& controller = g_controller.construct();
-  // The configuration (several hundred bytes) is built in static storage, not on the
+FlightApplication<float>::ConfigureResult prepare_flight_loops() {
+  FlightApplication<float>& app = g_app.construct();
+  // The configurations (several hundred bytes each) are built in static storage, not on the
   // start-up stack: the static stack bound stacks every interrupt level on top of it.
   FlightControllerConfig<float>& config = g_config.construct();
   apply_flight_configuration(config);
-  const auto result = controller.configure(config);
+  const auto result = app.configure(config, g_mode_config.construct(), g_reference_shapes.construct());
   g_position_divider = static_cast<std::uint64_t>(config.position_divider);
-  g_period_s = config.attitude_period_s;
-  g_configured = result == FlightController<float>::ConfigureResult::kOk;
+  g_configured = result == FlightApplication<float>::ConfigureResult::kOk;
   return result;
 }
+
+const FlightApplication<float>& flight_application() { return g_app.get(); }
+const FlightModeOutput<float>& last_mode_output() { return g_mode; }
 
 }  // namespace fc::app
 
@@ -117,24 +129,33 @@ void fc::hal::on_tick(std::uint64_t tick_index) {
   drain_vehicle_link();
   // Now after the drain: every drained frame was stamped before it.
   const std::uint64_t now_us = fc::hal::stm32f405::tick_timer().now_us();
-  VehicleState<float> state{};
-  std::uint64_t received_us = 0;
-  const bool has_state = g_configured && latest_vehicle_state(state, received_us) && all_finite(state);
-  const ArmingState arming = g_arming.update(ArmingInput{
-      now_us, has_state, received_us, ArmingStateMachine::is_level(state.euler_rad[0], state.euler_rad[1])});
-  st.arming = arming;
-  st.arming_counters = g_arming.counters();
+  FlightModeInputs<float>& in = g_inputs;
+  in.now_us = now_us;
+  in.has_state = latest_vehicle_state(in.state, in.state_time_us);
+  FlightCommandLink<float>& link = flight_command_link();
+  in.command = link.take(now_us).command;
+  in.has_link = link.has_link();
+  in.link_time_us = link.link_time_us();
+  BoardHealthFacts facts = board_health_facts();
+  facts.application_configured = facts.application_configured && g_configured;
+  in.health = board_health(facts, esc_status_link().evaluate(now_us));
+  in.position_dead_reckoned_us = 0;  // the state over CAN is measured whole, never dead-reckoned
 
-  RotorCommand<float> command = kStopCommand;
-  if (arming == ArmingState::kArmed) {
-    command = fly(tick_index, state, st);
-  } else {
-    g_flying = false;
-  }
-  if (!g_flying) ++st.stop_commands;
+  g_mode = g_app.get().update_modes(in);
+  const bool answered = in.command.kind != CommandKind::kNone;
+  if (answered) note_answer(st.status, in.command.kind, g_mode.command_result);
+  st.status.mode = g_mode.mode;
+
+  const RotorCommand<float> command = run_rotors(g_mode, in.state, st);
+  g_last_command = command;
+  if (g_mode.drive == RotorDrive::kStopped) ++st.stop_commands;
   if (!send_rotor_command(command)) ++st.commands_not_sent;
+  if (g_status_schedule.send_now(now_us, answered)) {
+    ++st.node_status_due;
+    (void)send_node_status(flight_node_status(st.status, now_us));  // uptime: since the tick timer started
+  }
 
-  if (loops_alive(tick_index)) {
+  if (loops_alive(g_mode)) {
     fc::hal::stm32f405::kick_watchdog();
   } else {
     ++st.watchdog_withheld;
@@ -143,12 +164,12 @@ void fc::hal::on_tick(std::uint64_t tick_index) {
 
 void fc::hal::on_deferred_tick() {
   using namespace fc::app;
-  StateSnapshot snapshot;
-  if (!g_snapshot.read_fresh(snapshot)) {
+  const PositionRequest* request = g_position_request.read_fresh();
+  if (request == nullptr) {
     ++g_flight_status.position.empty_requests;
     return;
   }
-  g_controller.get().position_tick(snapshot.flight_tick, snapshot.state, kHelix.sample(flight_time_s(snapshot.flight_tick)));
-  g_position_done_tick.store(static_cast<std::uint32_t>(snapshot.flight_tick), std::memory_order_release);
+  g_app.get().position_tick(request->flight_tick, request->state, request->reference);
+  g_position_done_tick.store(static_cast<std::uint32_t>(request->flight_tick), std::memory_order_release);
   ++g_flight_status.position.position_runs;
 }

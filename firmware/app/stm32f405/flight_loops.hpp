@@ -1,20 +1,25 @@
-// The two flight loops of the image, run by the HAL's tick (hal/interfaces/tick_source.hpp):
+// The two flight loops of the image, run by the HAL's tick (hal/interfaces/tick_source.hpp),
+// flying the shared flight application (firmware/app/flight_application.hpp) on its split
+// schedule:
 //
 //   on_tick(), TIM2 at 1 kHz, priority 1:
-//     drain CAN into the state receiver -> arming state machine -> when armed: every 5th
-//     flight tick hand the state snapshot to the position loop and pend it; attitude loop
-//     -> encode and send the rotor command (0 rad/s on every rotor when not armed) ->
-//     kick the watchdog if the position loop is alive.
+//     drain CAN (state, the ground station's FlightCommand, the ESCs' esc.Status) -> at most
+//     one command from the command link -> the mode machine (pre-arm health from the board,
+//     board_health.hpp) -> the rotors: the machine's own command (stopped, idle, the open-loop
+//     descent), or closed loop: start a flight when the machine says so, every 5th flight
+//     tick hand (flight tick, state, reference) to the position loop and pend it, attitude
+//     loop -> encode and send the rotor command -> NodeStatus when due (1 Hz, and at once with
+//     an answer) -> kick the watchdog if the position loop is alive.
 //   on_deferred_tick(), EXTI0 pended by on_tick, priority 2:
-//     position loop on the snapshot, against the helix reference at the snapshot's time.
+//     position loop on the handed-over state and reference.
 //
 // They share the controller (which hands the attitude setpoint over lock-free itself,
-// fc::LatestValue) and the snapshot (TripleBuffer, the writer being the preempting side).
-// A new flight (controller reset, flight time 0) starts only while no position run is
-// pending or executing, so the reset can never race one.
+// fc::LatestValue) and the hand-over (TripleBuffer, the writer being the preempting side).
+// A flight starts (controller reset, flight tick 0) only while no position run is pending or
+// executing, so the reset can never race one; until then the previous command is repeated.
 #pragma once
 
-#include "firmware/app/flight_controller.hpp"
+#include "firmware/app/flight_application.hpp"
 
 namespace fc::app {
 
@@ -23,8 +28,18 @@ namespace fc::app {
 /// decay rates.
 void apply_flight_configuration(FlightControllerConfig<float>& config);
 
-/// Constructs and configures the controller (in .ccm_bss). Thread mode, before the tick.
-FlightController<float>::ConfigureResult prepare_flight_loops();
+/// Constructs and configures the flight application (in .ccm_bss): the controller with
+/// apply_flight_configuration(), the mode machine with FlightModeConfig's defaults
+/// (docs/flight-modes.md) and the guidance's reference shapes. Thread mode, before the tick.
+FlightApplication<float>::ConfigureResult prepare_flight_loops();
+
+/// The application, for reports (thread mode reads it only while the loops cannot change
+/// what it reads, or accepts a torn counter).
+const FlightApplication<float>& flight_application();
+
+/// The mode machine's output of the last tick (1 kHz interrupt only: the smoke image's
+/// synthetic vehicle follows its reference).
+const FlightModeOutput<float>& last_mode_output();
 
 /// 1 kHz loop ticks without a position-loop completion before the watchdog is no longer
 /// kicked: four position periods.

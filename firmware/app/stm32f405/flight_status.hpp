@@ -5,8 +5,9 @@
 
 #include <cstdint>
 
-#include "firmware/app/flight_controller.hpp"
-#include "firmware/app/stm32f405/arming.hpp"
+#include "firmware/app/flight_application.hpp"
+#include "firmware/app/flight_status_code.hpp"
+#include "firmware/app/stm32f405/board_health.hpp"
 #include "hal/stm32f405/bxcan.hpp"
 #include "hal/stm32f405/clock.hpp"
 #include "hal/stm32f405/fault.hpp"
@@ -22,7 +23,7 @@ struct BootStatus {  // written by image_main() before the loops start
   fc::hal::stm32f405::FaultRecord fault_record{};
   std::uint32_t fault_resets = 0;  ///< recorded faults since power-up
   fc::hal::stm32f405::ClockReport clock{};
-  FlightController<float>::ConfigureResult controller = FlightController<float>::ConfigureResult::kOk;
+  FlightApplication<float>::ConfigureResult application = FlightApplication<float>::ConfigureResult::kOk;
   fc::hal::stm32f405::WatchdogResult watchdog = fc::hal::stm32f405::WatchdogResult::kOk;
   fc::hal::stm32f405::TickTimerResult tick_timer = fc::hal::stm32f405::TickTimerResult::kOk;
   fc::hal::stm32f405::CanStartResult can = fc::hal::stm32f405::CanStartResult::kOk;
@@ -30,12 +31,16 @@ struct BootStatus {  // written by image_main() before the loops start
 
 struct AttitudeLoopStatus {  // written by the 1 kHz interrupt
   std::uint64_t ticks = 0;
-  ArmingState arming = ArmingState::kDisarmed;
-  ArmingCounters arming_counters{};
-  std::uint32_t flights_started = 0;
-  std::uint32_t flight_start_deferrals = 0;  ///< armed, but the previous flight's position run was still busy
-  std::uint32_t attitude_runs = 0;
-  std::uint32_t stop_commands = 0;           ///< ticks not armed: all rotors commanded to 0 rad/s
+  /// The mode, the last command judged and its answer, as NodeStatus carries them. The mode
+  /// machine's own counters (per answer, per arm refusal, per automatic transition):
+  /// flight_application().machine().counters().
+  FlightStatusCode status{};
+  std::uint32_t flight_start_deferrals = 0;  ///< a flight was to start while the previous one's position run was busy
+  std::uint32_t attitude_hold_deferrals = 0;  ///< attitude-held ticks that waited for a position run to finish
+  std::uint32_t attitude_runs = 0;           ///< closed-loop and attitude-held ticks
+  std::uint32_t stop_commands = 0;           ///< ticks with every rotor commanded to 0 rad/s (disarmed, kill, end of descent)
+  std::uint32_t open_loop_ticks = 0;         ///< ticks of the open-loop failsafe descent
+  std::uint32_t node_status_due = 0;         ///< NodeStatus transfers the schedule asked for
   std::uint32_t position_overruns = 0;       ///< a position run was still busy when the next was due
   std::uint32_t watchdog_withheld = 0;       ///< ticks the kick was withheld (position loop stalled)
   std::uint32_t commands_not_sent = 0;
@@ -55,5 +60,17 @@ struct FlightImageStatus {
 /// The image's status (a plain global with external linkage, so a debugger finds it as
 /// `fc::app::g_flight_status`).
 extern FlightImageStatus g_flight_status;
+
+/// The pre-arm facts of a boot (board_health.hpp says what each refuses): the application's
+/// configuration is judged by the loops.
+inline BoardHealthFacts health_facts_of(const BootStatus& boot) {
+  BoardHealthFacts f;
+  f.fault_record_taken = boot.fault_record_taken;
+  f.clock_from_crystal =
+      boot.clock.source == fc::hal::stm32f405::ClockSource::kHsePll && boot.clock.failure == fc::hal::stm32f405::ClockFailure::kNone;
+  f.watchdog_reset = boot.reset_cause.independent_watchdog || boot.reset_cause.window_watchdog;
+  f.application_configured = boot.application == FlightApplication<float>::ConfigureResult::kOk;
+  return f;
+}
 
 }  // namespace fc::app

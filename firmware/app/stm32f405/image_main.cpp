@@ -1,8 +1,8 @@
 // The flight image's entry (called by Reset_Handler, hal/stm32f405/startup.cpp): boot
-// diagnostics, clocks, the controller, the watchdog, the 1 kHz tick, CAN; then sleep.
+// diagnostics, clocks, the flight application, the watchdog, the 1 kHz tick, CAN; then sleep.
 //
 // Order matters: the fault record and reset cause are taken first (before anything can
-// fault again); the controller and the state receiver exist before the tick that uses
+// fault again); the application and the link's receivers exist before the tick that uses
 // them; the watchdog starts right before the tick that kicks it; CAN comes last because
 // its waits are the longest (bounded, and by then the tick keeps the watchdog fed).
 #include "firmware/app/stm32f405/flight_loops.hpp"
@@ -26,7 +26,7 @@
   hal::enable_fault_exceptions();
 
   boot.clock = hal::configure_clock();
-  boot.controller = fc::app::prepare_flight_loops();
+  boot.application = fc::app::prepare_flight_loops();
   fc::app::prepare_vehicle_link();
 
   boot.watchdog = hal::start_watchdog();

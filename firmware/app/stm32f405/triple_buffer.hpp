@@ -27,6 +27,22 @@ class TripleBuffer {
     back_ = previous & kIndexMask;
   }
 
+  /// Writer side, in place (no copy on the writer's stack): fill back(), then publish_back().
+  V& back() { return slots_[back_]; }
+  void publish_back() {
+    const std::uint32_t previous = middle_.exchange(back_ | kFresh, std::memory_order_acq_rel);
+    back_ = previous & kIndexMask;
+  }
+
+  /// Reader side, in place: the newest value published since the last read, valid until the
+  /// reader's next read; nullptr when nothing new was published.
+  const V* read_fresh() {
+    if ((middle_.load(std::memory_order_relaxed) & kFresh) == 0U) return nullptr;
+    const std::uint32_t previous = middle_.exchange(front_, std::memory_order_acq_rel);
+    front_ = previous & kIndexMask;
+    return &slots_[front_];
+  }
+
   /// Reader side: the newest value published since the last successful read; false
   /// (out untouched) when nothing new was published.
   bool read_fresh(V& out) {

@@ -1,8 +1,10 @@
-// DroneCAN glue of the flight image: bxCAN1 frames -> the state input
-// (vehicle_state_input.cpp), and rotor commands -> uavcan.equipment.esc.RawCommand frames
-// from the flight controller's node ID.
+// DroneCAN glue of the flight image: bxCAN1 frames -> the vehicle input
+// (vehicle_state_input.cpp), rotor commands -> uavcan.equipment.esc.RawCommand and the node's
+// uavcan.protocol.NodeStatus -> bxCAN1, from the flight controller's node ID; the board's
+// health facts from the boot results.
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 
+#include "firmware/app/stm32f405/flight_status.hpp"
 #include "firmware/app/stm32f405/vehicle_state_input.hpp"
 #include "firmware/model/vehicle_model.hpp"
 #include "firmware/protocol/dronecan_id.hpp"
@@ -30,7 +32,7 @@ void drain_vehicle_link() {
   protocol::CanFrame frame;
   std::uint64_t timestamp_us = 0;
   for (int i = 0; i < kMaxFramesPerDrain && can.try_receive(frame, timestamp_us); ++i) {
-    feed_vehicle_state_frame(frame, timestamp_us);
+    feed_vehicle_frame(frame, timestamp_us);
   }
   VehicleLinkCounters& counters = vehicle_link_counters_for_update();
   const fc::hal::CanBusState state = can.state();
@@ -56,5 +58,19 @@ bool send_rotor_command(const fc::RotorCommand<float>& command) {
   ++counters.commands_sent;
   return true;
 }
+
+bool send_node_status(const protocol::NodeStatusMessage& status) {
+  VehicleLinkCounters& counters = vehicle_link_counters_for_update();
+  std::uint8_t& transfer_id = node_status_transfer_id();
+  if (!hal::can1().try_send(protocol::encode_node_status(status, transfer_id, protocol::kFlightControllerNodeId))) {
+    ++counters.node_status_not_sent;
+    return false;
+  }
+  transfer_id = protocol::next_transfer_id(transfer_id);
+  ++counters.node_status_sent;
+  return true;
+}
+
+BoardHealthFacts board_health_facts() { return health_facts_of(g_flight_status.boot); }
 
 }  // namespace fc::app

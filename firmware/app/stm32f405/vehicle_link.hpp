@@ -1,8 +1,10 @@
-// The flight image's link to the vehicle: state samples in, rotor commands out. Its
-// implementation (vehicle_link.cpp, vehicle_state_input.cpp) is the only code that knows
-// the CAN protocol (firmware/protocol, DroneCAN) and the CAN driver; the loops see vehicle
-// states and rotor commands only. The QEMU smoke image links the same state input with a
-// synthetic frame source instead of bxCAN (smoke/).
+// The flight image's link to the vehicle and the ground station: state samples, the ground
+// station's ppcfc.FlightCommand and the ESCs' esc.Status in; rotor commands and NodeStatus
+// out. Its implementation (vehicle_link.cpp, vehicle_state_input.cpp) is the only code that
+// knows the CAN driver; the frames' meaning is the shared protocol and app code
+// (firmware/protocol; flight_command_link.hpp and esc_status_link.hpp, which fc_node uses
+// too). The QEMU smoke image links the same input with a synthetic vehicle and ground
+// station instead of bxCAN (smoke/).
 //
 // Contexts: prepare_vehicle_link() and start_vehicle_link() from thread mode, in that
 // order, prepare before the tick starts; everything else from the 1 kHz interrupt only (the receiver, the transfer ID and the CAN driver's sending side have
@@ -11,20 +13,28 @@
 
 #include <cstdint>
 
+#include "firmware/app/esc_status_link.hpp"
+#include "firmware/app/flight_command_link.hpp"
+#include "firmware/app/stm32f405/board_health.hpp"
 #include "firmware/interfaces/vehicle_io.hpp"
+#include "firmware/protocol/node_status.hpp"
 #include "hal/interfaces/can_bus.hpp"
 #include "hal/stm32f405/bxcan.hpp"
 
 namespace fc::app {
 
 struct VehicleLinkCounters {
-  std::uint32_t frames_received = 0;
+  std::uint32_t frames_received = 0;     ///< every frame drained (state, command, esc.Status)
+  std::uint32_t command_frames = 0;      ///< FlightCommand frames (the link counts each refusal's reason)
+  std::uint32_t esc_status_frames = 0;   ///< esc.Status frames (the receiver counts each refusal's reason)
   std::uint32_t states_accepted = 0;       ///< complete valid state transfers
   std::uint32_t frames_not_completing = 0;  ///< frames that completed no transfer (2 of 3 per transfer, plus rejects)
   std::uint32_t receiver_rejections = 0;   ///< the receiver's reject total (its counters() say why)
   std::uint32_t commands_sent = 0;
   std::uint32_t commands_not_sent = 0;     ///< no free mailbox, or CAN not started
   std::uint32_t command_values_adjusted = 0;  ///< NaN or out-of-range rotor speeds the encoder fixed
+  std::uint32_t node_status_sent = 0;
+  std::uint32_t node_status_not_sent = 0;  ///< no free mailbox, or CAN not started
   std::uint32_t bus_off_entries = 0;       ///< transitions into bus-off (recovery is automatic: ABOM)
   fc::hal::CanBusState bus_state = fc::hal::CanBusState::kActive;
   fc::hal::CanErrorCounters bus_errors{};
@@ -36,7 +46,8 @@ void prepare_vehicle_link();
 /// Brings up CAN for the node's traffic at 1 Mbit/s (timing from the APB1 clock).
 fc::hal::stm32f405::CanStartResult start_vehicle_link(std::uint32_t pclk1_hz);
 
-/// Moves every frame received since the last call into the state receiver.
+/// Moves every frame received since the last call into its receiver: the state's, the
+/// command link's or the ESC link's.
 void drain_vehicle_link();
 
 /// The newest valid state and its receive time [us, tick_timer().now_us()]; false before
@@ -45,6 +56,19 @@ bool latest_vehicle_state(fc::VehicleState<float>& state, std::uint64_t& receive
 
 /// Encodes and queues one rotor command; false when it could not be queued (never blocks).
 bool send_rotor_command(const fc::RotorCommand<float>& command);
+
+/// Encodes and queues one NodeStatus from the flight controller's node (its own transfer ID).
+bool send_node_status(const fc::protocol::NodeStatusMessage& status);
+
+/// The ground station's commands, as drained (1 kHz interrupt only).
+FlightCommandLink<float>& flight_command_link();
+/// The ESCs' status, as drained.
+const EscStatusLink& esc_status_link();
+
+/// What the board says about its health at boot (the flight image: the boot results,
+/// flight_status.hpp; the smoke image: the same, with QEMU's missing crystal stood in for
+/// after its refusal was shown, smoke/smoke_vehicle_link.cpp).
+BoardHealthFacts board_health_facts();
 
 const VehicleLinkCounters& vehicle_link_counters();
 

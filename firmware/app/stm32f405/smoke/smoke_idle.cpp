@@ -1,19 +1,24 @@
 // The smoke image's thread mode: lets the loops run, then reports through semihosting
 // and ends QEMU with the verdict. Two boots:
 //   1. boots like the flight image (on QEMU: HSE times out -> HSI fallback, CAN init
-//      times out), arms on the synthetic state, fails safe during the outage, re-arms;
-//      at kFirstReportTick checks the counters, then faults on purpose (an undefined
-//      instruction) so the fault handler records and resets.
-//   2. finds the fault record, checks it names this file's trigger, exits. (It does not
-//      wait for ticks: QEMU 7.2's TIM2 raises no update interrupt after an emulated
-//      reset, measured; on the part the second boot runs like the first.)
+//      times out) and flies the ground station's script (smoke_ground_station.cpp: refused
+//      arms, commanded arms, takeoff, hover, land, kill, a state outage, no re-arm); once it
+//      has ended (or at kLastTick) checks what the ground station saw and the image's
+//      counters, then faults on purpose (an undefined instruction) so the fault handler
+//      records and resets.
+//   2. finds the fault record, checks it names this file's trigger and that the board's
+//      health now refuses an arm (fault-record-unread), exits. (It does not wait for ticks:
+//      QEMU 7.2's TIM2 raises no update interrupt after an emulated reset, measured; on the
+//      part the second boot runs like the first.)
 // Thread mode only: the real-time path stays free of output.
 #include <cstdint>
 
+#include "firmware/app/stm32f405/flight_loops.hpp"
 #include "firmware/app/stm32f405/flight_status.hpp"
 #include "firmware/app/stm32f405/idle.hpp"
 #include "firmware/app/stm32f405/smoke/smoke_vehicle.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
+#include "firmware/math/scalar_math.hpp"
 #include "hal/stm32f405/startup.hpp"
 #include "hal/stm32f405/tick_timer.hpp"
 #include "tests/target/semihosting.hpp"
@@ -24,7 +29,8 @@ namespace {
 namespace hal = fc::hal::stm32f405;
 using fc::target::Line;
 
-constexpr std::uint64_t kFirstReportTick = 5000;
+/// The script needs about 40 s of ticks; beyond this it has hung (a step's timeouts sum to less).
+constexpr std::uint64_t kLastTick = 120'000;
 constexpr std::uint32_t kCfsrUndefinedInstruction = 1U << 16;  // PM0214 4.4.10, UFSR.UNDEFINSTR
 
 /// Which boot this is survives the reset next to the fault record.
@@ -46,11 +52,28 @@ bool check(const char* what, bool ok) {
 
 [[gnu::noinline]] void trigger_fault() { __builtin_trap(); }  // udf: UsageFault, UNDEFINSTR
 
+std::uint32_t count_of(const std::array<std::uint32_t, kCommandResultCount>& a, CommandResult r) {
+  return a[static_cast<std::size_t>(r)];
+}
+std::uint32_t auto_count(const FlightModeCounters& c, AutoTransition t) { return c.auto_transitions[static_cast<std::size_t>(t)]; }
+bool answer_is(const SmokeGroundStationReport& g, std::size_t i, CommandKind kind, CommandResult result) {
+  return i < g.answer_count && g.answers[i].kind == kind && g.answers[i].result == result;
+}
+
+/// The open-loop descent's rotor speed [rad/s] at a lift of `over_weight` times the weight (failsafe_descent.hpp).
+float descent_speed_rad_s(const FlightModeConfig<float>& c, float over_weight) {
+  return math::sqrt(over_weight * c.weight_N() / 4.0F / c.vehicle.lift_coeff_N_s2);
+}
+
 bool report_first_boot() {
   const FlightImageStatus& s = g_flight_status;
   const AttitudeLoopStatus& a = s.attitude;
   const VehicleLinkCounters& link = vehicle_link_counters();
   const SmokeVehicleReport& vehicle = smoke_vehicle_report();
+  const SmokeGroundStationReport& g = smoke_ground_station_report();
+  const FlightApplication<float>& app = flight_application();
+  const FlightModeCounters& mc = app.machine().counters();
+  const FlightModeConfig<float>& modes = app.machine().config();
   put("boot.clock_source", static_cast<std::uint64_t>(s.boot.clock.source));
   put("boot.clock_failure", static_cast<std::uint64_t>(s.boot.clock.failure));
   put("boot.sysclk_hz", s.boot.clock.tree.sysclk_hz);
@@ -58,25 +81,54 @@ bool report_first_boot() {
   put("boot.can", static_cast<std::uint64_t>(s.boot.can));
   put("boot.watchdog", static_cast<std::uint64_t>(s.boot.watchdog));
   put("ticks", a.ticks);
-  put("arming_state", static_cast<std::uint64_t>(a.arming));
-  put("arms", a.arming_counters.arms);
-  put("failsafes", a.arming_counters.failsafes);
-  put("rearms", a.arming_counters.rearms);
-  put("invalid_updates", a.arming_counters.invalid_updates);
-  put("flights_started", a.flights_started);
+  put("script_step", static_cast<std::uint64_t>(g.step));
+  put("script_failed_step", static_cast<std::uint64_t>(g.failed_step));
+  for (std::size_t i = 0; i < g.answer_count; ++i) {
+    Line{}.text("answer ").u64(i).text(" tick ").u64(g.answers[i].tick).text(" ")
+        .text(command_kind_name(g.answers[i].kind).data()).text(" ")
+        .text(command_result_name(g.answers[i].result).data()).text(" mode ")
+        .text(flight_mode_name(g.answers[i].mode).data()).emit();
+  }
+  put("mode", static_cast<std::uint64_t>(a.status.mode));
+  put("arms", mc.arms);
+  put("kills", mc.kills);
+  put("arm_refusals_state_stale", count_of(mc.arm_refusals, CommandResult::kStateStale));
+  put("arm_refusals_crystal", count_of(mc.arm_refusals, CommandResult::kCrystalNotRunning));
+  put("takeoffs_complete", auto_count(mc, AutoTransition::kTakeoffComplete));
+  put("touchdowns", auto_count(mc, AutoTransition::kTouchdown));
+  put("state_lost", auto_count(mc, AutoTransition::kStateLost));
+  put("state_recovered", auto_count(mc, AutoTransition::kStateRecovered));
+  put("flights_started", app.flights_started());
   put("flight_start_deferrals", a.flight_start_deferrals);
   put("attitude_runs", a.attitude_runs);
   put("position_runs", s.position.position_runs);
+  put("open_loop_ticks", a.open_loop_ticks);
+  put("stop_commands", a.stop_commands);
   put("position_overruns", a.position_overruns);
   put("position_empty_requests", s.position.empty_requests);
   put("watchdog_withheld", a.watchdog_withheld);
-  put("stop_commands", a.stop_commands);
+  put("kill_tick", g.kill_tick);
+  put("kill_to_stop_ticks", g.kill_to_stop_ticks);
+  put_signed("rotors_before_kill_mrad_s", static_cast<std::int64_t>(g.rotors_before_kill_rad_s * 1000.0F));
+  put("outage_start_tick", g.outage_start_tick);
+  put("descent_status_tick", g.descent_status_tick);
+  put("outage_open_loop_commands", g.outage_open_loop_commands);
+  put("outage_unequal_commands", g.outage_unequal_commands);
+  put_signed("outage_min_mrad_s", static_cast<std::int64_t>(g.outage_min_rad_s * 1000.0F));
+  put_signed("outage_max_mrad_s", static_cast<std::int64_t>(g.outage_max_rad_s * 1000.0F));
+  put("node_status_frames", vehicle.node_status_frames);
+  put("node_status_read", g.statuses);
+  put("node_status_in_error", g.statuses_in_error);
+  put("node_status_modes_seen", g.status_modes_seen);
+  put("non_disarmed_statuses_while_quiet", g.non_disarmed_statuses_while_quiet);
   put("states_accepted", link.states_accepted);
   put("receiver_rejections", link.receiver_rejections);
+  put("command_frames", link.command_frames);
+  put("command_frames_accepted", flight_command_link().receiver().count(protocol::FlightCommandDecodeStatus::kOk));
+  put("heartbeats", flight_command_link().heartbeats());
+  put("esc_status_sent", vehicle.esc_status_sent);
+  put("esc_status_accepted", esc_status_link().receiver().counters().accepted);
   put("commands_out_of_range", vehicle.commands_out_of_range);
-  for (std::size_t i = 0; i < kRotorCount; ++i) {
-    put_signed("last_rotor_speed_mrad_s", static_cast<std::int64_t>(vehicle.last_command.rotor_speed_rad_s[i] * 1000.0F));
-  }
   put("timer_spurious_interrupts", hal::tick_timer().spurious_interrupts());
   put("stack_high_water_bytes", fc::hal::stack_high_water_bytes());
   put("stack_size_bytes", fc::hal::stack_size_bytes());
@@ -86,19 +138,43 @@ bool report_first_boot() {
   ok &= check("clock fell back to HSI on HSE timeout", s.boot.clock.source == hal::ClockSource::kHsi &&
                                                          s.boot.clock.failure == hal::ClockFailure::kHseStartup);
   ok &= check("can init timed out (no bxCAN in QEMU)", s.boot.can == hal::CanStartResult::kEnterInitTimeout);
-  ok &= check("controller configured", s.boot.controller == FlightController<float>::ConfigureResult::kOk);
+  ok &= check("flight application configured", s.boot.application == FlightApplication<float>::ConfigureResult::kOk);
   ok &= check("tick timer started", s.boot.tick_timer == hal::TickTimerResult::kOk);
-  ok &= check("armed, failed safe, re-armed once each",
-              a.arming_counters.arms == 1 && a.arming_counters.failsafes == 1 && a.arming_counters.rearms == 1);
-  ok &= check("armed again at the end", a.arming == ArmingState::kArmed);
-  ok &= check("two flights", a.flights_started == 2);
-  // Armed ~ticks 500..3050 and ~4100..5000: ~3450 attitude runs, one position run per 5.
-  ok &= check("attitude runs", a.attitude_runs > 3300 && a.attitude_runs < 3600);
-  ok &= check("position runs = attitude runs / 5",
-              s.position.position_runs + 2 >= a.attitude_runs / 5 && s.position.position_runs <= a.attitude_runs / 5 + 2);
+  ok &= check("ground station script ran to its end", g.step == SmokeStep::kDone && g.failed_step == SmokeStep::kDone);
+  ok &= check("arm before any state: refused, state-stale", answer_is(g, 0, CommandKind::kArm, CommandResult::kStateStale));
+  ok &= check("3 s of valid state without a command: still disarmed (no self-arm)",
+              answer_is(g, 1, CommandKind::kArm, CommandResult::kCrystalNotRunning) && g.answers[1].mode == FlightMode::kDisarmed &&
+                  g.answers[1].tick >= 3000 && g.non_disarmed_statuses_while_quiet == 0);
+  ok &= check("arm on the HSI fallback: refused, crystal-not-running (the board's health)",
+              count_of(mc.arm_refusals, CommandResult::kCrystalNotRunning) == 1 &&
+                  count_of(mc.arm_refusals, CommandResult::kStateStale) == 1);
+  ok &= check("three arms, each on an arm command", mc.arms == 3 && count_of(mc.command_results, CommandResult::kAccepted) >= 3 &&
+                                                      answer_is(g, 2, CommandKind::kArm, CommandResult::kAccepted));
+  ok &= check("takeoff -> hover three times, land -> touchdown -> disarmed twice",
+              auto_count(mc, AutoTransition::kTakeoffComplete) == 3 && auto_count(mc, AutoTransition::kTouchdown) == 2);
+  ok &= check("kill in hover: rotors at 0 on the kill's own tick, from flying speed",
+              mc.kills == 1 && g.kill_to_stop_ticks <= 1 && g.rotors_before_kill_rad_s > 200.0F);
+  ok &= check("state outage in hover: failsafe descent (NodeStatus ERROR), then land on the state's return",
+              auto_count(mc, AutoTransition::kStateLost) == 1 && auto_count(mc, AutoTransition::kStateRecovered) == 1 &&
+                  g.statuses_in_error > 0 && g.descent_status_tick > g.outage_start_tick);
+  ok &= check("descent: all four rotors equal, within the documented open-loop speeds",
+              g.outage_unequal_commands == 0 && g.outage_open_loop_commands > 1000 &&
+                  g.outage_min_rad_s >= descent_speed_rad_s(modes, modes.descent_lift_end_over_weight) - 1.0F &&
+                  g.outage_max_rad_s <= descent_speed_rad_s(modes, modes.descent_lift_start_over_weight) + 1.0F);
+  ok &= check("no re-arm without a command (quiet periods disarmed, disarmed at the end)",
+              g.non_disarmed_statuses_while_quiet == 0 && a.status.mode == FlightMode::kDisarmed && mc.arms == 3);
+  ok &= check("NodeStatus at 1 Hz and with each answer, every one decodable",
+              vehicle.node_status_undecodable == 0 && g.statuses >= a.ticks / 1000U &&
+                  g.statuses <= a.ticks / 1000U + 1U + g.answer_count);
+  ok &= check("four flights started (three takeoffs, the recovered land)", app.flights_started() == 4);
+  ok &= check("position runs = closed-loop attitude runs / 5",
+              s.position.position_runs + 8 >= a.attitude_runs / 5 && s.position.position_runs <= a.attitude_runs / 5 + 8);
   ok &= check("no position overrun or stall", a.position_overruns == 0 && a.watchdog_withheld == 0 &&
                                                   s.position.empty_requests == 0);
-  ok &= check("receiver rejected nothing", link.receiver_rejections == 0);
+  ok &= check("receivers rejected nothing (state, commands, esc.Status)",
+              link.receiver_rejections == 0 &&
+                  flight_command_link().receiver().count(protocol::FlightCommandDecodeStatus::kOk) == link.command_frames &&
+                  esc_status_link().receiver().counters().accepted == vehicle.esc_status_sent);
   ok &= check("commands within [0, max] and decodable", vehicle.commands_out_of_range == 0 && vehicle.last_decoded_ok);
   ok &= check("no spurious timer interrupt", hal::tick_timer().spurious_interrupts() == 0);
   ok &= check("stack within its region", fc::hal::stack_high_water_bytes() < fc::hal::stack_size_bytes());
@@ -125,8 +201,10 @@ bool report_second_boot() {
               r.kind == hal::FaultKind::kUsageFault && (r.cfsr & kCfsrUndefinedInstruction) != 0U);
   ok &= check("stacked pc is the trigger", r.frame_valid == 1U && r.pc >= trigger && r.pc < trigger + 8U);
   ok &= check("one fault reset counted", s.boot.fault_resets == 1);
-  ok &= check("boot controller, timer and watchdog set up again", s.boot.controller == FlightController<float>::ConfigureResult::kOk &&
-                                                                    s.boot.tick_timer == hal::TickTimerResult::kOk);
+  ok &= check("boot application, timer and watchdog set up again",
+              s.boot.application == FlightApplication<float>::ConfigureResult::kOk && s.boot.tick_timer == hal::TickTimerResult::kOk);
+  ok &= check("the board's health after the fault: fault record unread (an arm is refused)",
+              board_health(health_facts_of(s.boot), EscHealth{true, true, 0, 0}).fault_record_unread);
   return ok;
 }
 
@@ -140,7 +218,7 @@ void idle() {
     Line{}.text("boot ").u64(g_boots.count).text(" reached idle at tick ").u64(hal::tick_timer().tick_count()).emit();
   }
   const bool second = g_flight_status.boot.fault_record_taken || g_boots.count > 1;
-  if (!second && hal::tick_timer().tick_count() < kFirstReportTick) {
+  if (!second && smoke_ground_station_report().step != SmokeStep::kDone && hal::tick_timer().tick_count() < kLastTick) {
     asm volatile("wfi" ::: "memory");
     return;
   }

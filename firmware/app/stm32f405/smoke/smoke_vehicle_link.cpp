@@ -1,17 +1,27 @@
-// The vehicle link of the QEMU smoke image. netduinoplus2 has no CAN, so this side plays
-// the vehicle through the real protocol code: every tick it encodes a hover state with
-// the plant's encoder (fc::protocol::encode_vehicle_state) and feeds the three frames
-// to the same state input the flight image uses (vehicle_state_input.cpp); commands go through the real
-// RawCommand encoder. Between kOutageFirstTick and kOutageEndTick it sends nothing, to
-// drive the failsafe and the re-arm. The real bxCAN driver is still started (it must
-// time out cleanly on the missing peripheral).
+// The vehicle link of the QEMU smoke image. netduinoplus2 has no CAN, so this side plays the
+// vehicle, its four ESCs and the ground station through the real protocol code, feeding their
+// frames to the same input the flight image uses (vehicle_state_input.cpp):
+//  - the ground station (smoke_ground_station.cpp) first, each tick: its ppcfc.FlightCommand
+//    frames (encoded by the shared to_flight_command_message + encode_flight_command);
+//  - the vehicle: a kinematic stand-in that follows the last closed-loop reference exactly and
+//    stands on flat ground at z = 0 (no dynamics: the smoke checks the application's modes and
+//    the loops on the target; the control itself is measured by the emulated helix flight).
+//    Its state goes out each tick the script wants it (fc::protocol::encode_vehicle_state);
+//  - the ESCs: one uavcan.equipment.esc.Status every 25 ms, round robin, so each reports at
+//    10 Hz like the SIL's.
+// Rotor commands and NodeStatus go through their real encoders and are decoded again, as the
+// ESCs and the ground station would read them off the bus. The real bxCAN driver is still
+// started (it must time out cleanly on the missing peripheral).
 #include <array>
 
+#include "firmware/app/stm32f405/flight_loops.hpp"
+#include "firmware/app/stm32f405/flight_status.hpp"
 #include "firmware/app/stm32f405/smoke/smoke_vehicle.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 #include "firmware/app/stm32f405/vehicle_state_input.hpp"
 #include "firmware/model/vehicle_model.hpp"
 #include "firmware/protocol/dronecan_id.hpp"
+#include "firmware/protocol/esc_status.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
@@ -24,30 +34,59 @@ namespace hal = fc::hal::stm32f405;
 namespace protocol = fc::protocol;
 
 constexpr protocol::RawCommandScaling kScaling{fc::VehicleModel<float>::paper_nominal().rotor_speed_max_rad_s};
+constexpr std::uint64_t kEscStatusEveryTicks = 25;
 
 std::uint64_t g_drains = 0;
 std::uint8_t g_state_transfer_id = 0;
 std::uint8_t g_command_transfer_id = 0;
+std::uint8_t g_esc_transfer_id = 0;
+SmokeWorldControl g_control;
 SmokeVehicleReport g_report;
+fc::VehicleState<double> g_vehicle{};  ///< at rest on the ground at the origin
 
-/// At the helix's start (x, y, z) = (0, 1, -0.5) m, level, at rest.
-fc::VehicleState<double> hover_state() {
-  fc::VehicleState<double> s;
-  s.position_m = {0.0, 1.0, -0.5};
-  return s;
+void follow(const FlightModeOutput<float>& mode) {
+  if (mode.drive != RotorDrive::kClosedLoop) {
+    for (double& v : g_vehicle.velocity_m_s) v = 0.0;  // held (or on the ground): at rest
+    return;
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    g_vehicle.position_m[i] = mode.reference.position_m[static_cast<int>(i)];
+    g_vehicle.velocity_m_s[i] = mode.reference.velocity_m_s[static_cast<int>(i)];
+  }
+  g_vehicle.euler_rad[2] = mode.reference.yaw_rad;
+  if (g_vehicle.position_m[2] > 0.0) {  // the ground holds it up (z down)
+    g_vehicle.position_m[2] = 0.0;
+    g_vehicle.velocity_m_s[2] = 0.0;
+  }
+}
+
+void send_esc_status(std::uint64_t tick, std::uint64_t now_us) {
+  if (tick % kEscStatusEveryTicks != 0U) return;
+  protocol::EscStatusMessage m;
+  m.esc_index = static_cast<std::uint8_t>((tick / kEscStatusEveryTicks) % protocol::kEscCount);
+  m.voltage_v = 14.8F;
+  m.temperature_k = 300.0F;
+  protocol::EscStatusFrames frames{};
+  const std::size_t n = protocol::encode_esc_status(m, g_esc_transfer_id, protocol::kPlantNodeId, frames);
+  g_esc_transfer_id = protocol::next_transfer_id(g_esc_transfer_id);
+  for (std::size_t i = 0; i < n; ++i) feed_vehicle_frame(frames[i], now_us);
+  ++g_report.esc_status_sent;
 }
 
 }  // namespace
 
 void drain_vehicle_link() {
   const std::uint64_t tick = g_drains++;
-  if (tick >= kOutageFirstTick && tick < kOutageEndTick) return;
+  const std::uint64_t now_us = hal::tick_timer().now_us();
+  g_control = smoke_ground_station_tick(tick, now_us);
+  follow(last_mode_output());
+  send_esc_status(tick, now_us);
+  if (!g_control.state_on) return;
   std::array<protocol::CanFrame, protocol::kVehicleStateFrameCount> frames{};
   const std::size_t n =
-      protocol::encode_vehicle_state(hover_state(), g_state_transfer_id, protocol::kPlantNodeId, frames.data(), frames.size());
+      protocol::encode_vehicle_state(g_vehicle, g_state_transfer_id, protocol::kPlantNodeId, frames.data(), frames.size());
   g_state_transfer_id = protocol::next_transfer_id(g_state_transfer_id);
-  const std::uint64_t now_us = hal::tick_timer().now_us();
-  for (std::size_t i = 0; i < n; ++i) feed_vehicle_state_frame(frames[i], now_us);
+  for (std::size_t i = 0; i < n; ++i) feed_vehicle_frame(frames[i], now_us);
 }
 
 bool send_rotor_command(const fc::RotorCommand<float>& command) {
@@ -60,12 +99,41 @@ bool send_rotor_command(const fc::RotorCommand<float>& command) {
   ++counters.commands_sent;
   const protocol::RawCommandDecodeResult decoded = protocol::decode_raw_command(frame, kScaling);
   g_report.last_command = command;
-  g_report.last_decoded_ok = decoded.ok();
+  g_report.last_decoded_ok = g_report.last_decoded_ok && decoded.ok();
+  fc::RotorCommand<float> seen;
   for (std::size_t i = 0; i < kRotorCount; ++i) {
     const float w = command.rotor_speed_rad_s[i];
     if (!(w >= 0.0F && w <= kScaling.max_rotor_speed_rad_s)) ++g_report.commands_out_of_range;
+    seen.rotor_speed_rad_s[i] = static_cast<float>(decoded.command.rotor_speed_rad_s[i]);
   }
+  smoke_ground_station_on_rotors(seen, g_drains - 1U);
   return true;
+}
+
+bool send_node_status(const protocol::NodeStatusMessage& status) {
+  const protocol::CanFrame frame =
+      protocol::encode_node_status(status, node_status_transfer_id(), protocol::kFlightControllerNodeId);
+  node_status_transfer_id() = protocol::next_transfer_id(node_status_transfer_id());
+  ++vehicle_link_counters_for_update().node_status_sent;
+  ++g_report.node_status_frames;
+  protocol::NodeStatusMessage read;
+  FlightStatusCode code;
+  if (!protocol::decode_node_status(frame, protocol::kFlightControllerNodeId, read) ||
+      !unpack_flight_status(read.vendor_specific_status_code, code)) {
+    ++g_report.node_status_undecodable;
+    return true;
+  }
+  smoke_ground_station_on_status(read, g_drains - 1U);
+  return true;
+}
+
+BoardHealthFacts board_health_facts() {
+  BoardHealthFacts f = health_facts_of(g_flight_status.boot);
+  // QEMU's netduinoplus2 has no RCC: the HSE never starts and the real judgement (no crystal)
+  // refuses every arm, which the script shows first; then this board stands in for one whose
+  // crystal started, so the rest of the flight can be flown.
+  if (g_control.crystal_stand_in) f.clock_from_crystal = true;
+  return f;
 }
 
 const SmokeVehicleReport& smoke_vehicle_report() { return g_report; }
