@@ -171,6 +171,11 @@ class FlightModeMachine {
   Vec3<T> hover_point_m_ = Vec3<T>::Zero();
   T hover_yaw_rad_ = T(0);
   ReferenceTrajectory<T> reference_{};   ///< the takeoff or go-to segment, or the guidance reference
+  // Scratch of a go-to, takeoff or start-reference command (its parameters and the reference
+  // being admitted): members, not locals, so that the command's tick stays within the flight
+  // image's interrupt stack (firmware/app/stm32f405/README.md "Stack"). Meaningless between ticks.
+  ReferenceParams params_scratch_{};
+  ReferenceTrajectory<T> candidate_scratch_{};
   bool reference_has_end_ = false;       ///< a segment path: hover when it ends
   Vec3<T> land_start_m_ = Vec3<T>::Zero();
   T land_yaw_rad_ = T(0);

@@ -133,14 +133,15 @@ PositionReference<T> FlightModeMachine<T>::with_brake(PositionReference<T> base,
 
 template <typename T>
 CommandResult FlightModeMachine<T>::start_segment(const Vec3<T>& from_m, const Vec3<T>& to_m, T yaw_rad) {
-  ReferenceParams params = shapes_;
+  ReferenceParams& params = params_scratch_;
+  params = shapes_;
   params.kind = ReferenceKind::kWaypoints;
   params.start_position_m = from_m;
   params.start_yaw_rad = yaw_rad;
   params.waypoints.count = 0;  // one segment: from_m to to_m
   params.waypoints.add(to_m - from_m);
   params.waypoint_limits = config_.segment_limits;
-  const CommandResult admitted = admit_reference(params, config_, reference_);
+  const CommandResult admitted = admit_reference(params, config_, reference_, candidate_scratch_);
   if (admitted != CommandResult::kAccepted) return admitted;
   reference_has_end_ = true;
   return CommandResult::kAccepted;
@@ -321,11 +322,12 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       if (reference_kind_name(c.reference) == "unknown") return CommandResult::kBadArgument;
       if (braking_ || !settled_at_hover(in.state)) return CommandResult::kNotSettled;
       if (c.reference == ReferenceKind::kHover) return CommandResult::kAccepted;  // already holding it
-      ReferenceParams params = shapes_;
+      ReferenceParams& params = params_scratch_;
+      params = shapes_;
       params.kind = c.reference;
       params.start_position_m = hover_point_m_;
       params.start_yaw_rad = hover_yaw_rad_;
-      const CommandResult admitted = admit_reference(params, config_, reference_);
+      const CommandResult admitted = admit_reference(params, config_, reference_, candidate_scratch_);
       if (admitted != CommandResult::kAccepted) return admitted;
       reference_has_end_ = c.reference == ReferenceKind::kWaypoints;
       enter(FlightMode::kTrajectory, now);

@@ -104,18 +104,29 @@ bool within_authority(const AccelerationBound<T>& b, const FlightModeConfig<T>& 
 }
 
 /// Configures `reference` with `params` if the guidance accepts them and the result is within
-/// the authority; otherwise leaves it unchanged and says why.
+/// the authority; otherwise leaves it unchanged and says why. `candidate` is the caller's
+/// scratch (configured over): a reference is several hundred bytes, too large for the stack of
+/// the flight image's 1 kHz interrupt, so the mode machine passes a member. What configure()
+/// does not set for the kind (the waypoint path of a helix) may hold an earlier command's;
+/// nothing reads it for that kind.
 template <typename T>
 CommandResult admit_reference(const typename ReferenceTrajectory<T>::Params& params, const FlightModeConfig<T>& c,
-                              ReferenceTrajectory<T>& reference) {
+                              ReferenceTrajectory<T>& reference, ReferenceTrajectory<T>& candidate) {
   if (params.kind == ReferenceKind::kPaperHelix) return CommandResult::kNotRelative;
-  ReferenceTrajectory<T> candidate;
   if (candidate.configure(params) != ReferenceTrajectory<T>::ConfigureResult::kOk) {
     return CommandResult::kReferenceRefused;
   }
   if (!within_authority(peak_acceleration_bound(candidate), c)) return CommandResult::kBeyondAuthority;
   reference = candidate;
   return CommandResult::kAccepted;
+}
+
+/// The same with a scratch of its own (on the stack).
+template <typename T>
+CommandResult admit_reference(const typename ReferenceTrajectory<T>::Params& params, const FlightModeConfig<T>& c,
+                              ReferenceTrajectory<T>& reference) {
+  ReferenceTrajectory<T> candidate;
+  return admit_reference(params, c, reference, candidate);
 }
 
 }  // namespace fc::app

@@ -44,8 +44,40 @@ NodeStatusSchedule g_status_schedule;
 /// interrupt's only output besides the controller's own hand-off.
 std::atomic<std::uint32_t> g_position_done_tick{0};
 
+// The steps of a tick are kept out of line ([[gnu::noinline]]): inlined into on_tick() their
+// temporaries (the machine's output, ~130 B) would sit in one frame under the attitude loop's
+// and the machine's deepest calls alike; apart, each path carries only its own
+// (README.md "Stack").
+
+/// Judges this tick: the inputs, the mode machine, the answer. True when a command was judged.
+[[gnu::noinline]] bool update_modes(std::uint64_t now_us, AttitudeLoopStatus& st) {
+  FlightModeInputs<float>& in = g_inputs;
+  in.now_us = now_us;
+  in.has_state = latest_vehicle_state(in.state, in.state_time_us);
+  FlightCommandLink<float>& link = flight_command_link();
+  in.command = link.take(now_us).command;
+  in.has_link = link.has_link();
+  in.link_time_us = link.link_time_us();
+  BoardHealthFacts facts = board_health_facts();
+  facts.application_configured = facts.application_configured && g_configured;
+  in.health = board_health(facts, esc_status_link().evaluate(now_us));
+  in.position_dead_reckoned_us = 0;  // the state over CAN is measured whole, never dead-reckoned
+  g_mode = g_app.get().update_modes(in);
+  const bool answered = in.command.kind != CommandKind::kNone;
+  if (answered) note_answer(st.status, in.command.kind, g_mode.command_result);
+  st.status.mode = g_mode.mode;
+  return answered;
+}
+
+/// NodeStatus when due: at the first tick, every second, and at once with an answer.
+[[gnu::noinline]] void publish_status(std::uint64_t now_us, bool answered, AttitudeLoopStatus& st) {
+  if (!g_status_schedule.send_now(now_us, answered)) return;
+  ++st.node_status_due;
+  (void)send_node_status(flight_node_status(st.status, now_us));  // uptime: since the tick timer started
+}
+
 /// The rotors' command for this tick from the machine's output.
-RotorCommand<float> run_rotors(const FlightModeOutput<float>& mode, const VehicleState<float>& state,
+[[gnu::noinline]] RotorCommand<float> run_rotors(const FlightModeOutput<float>& mode, const VehicleState<float>& state,
                                AttitudeLoopStatus& st) {
   auto& timer = hal::tick_timer();
   const bool controller_drives = mode.drive == RotorDrive::kClosedLoop || mode.drive == RotorDrive::kAttitudeHeld;
@@ -129,31 +161,12 @@ void fc::hal::on_tick(std::uint64_t tick_index) {
   drain_vehicle_link();
   // Now after the drain: every drained frame was stamped before it.
   const std::uint64_t now_us = fc::hal::stm32f405::tick_timer().now_us();
-  FlightModeInputs<float>& in = g_inputs;
-  in.now_us = now_us;
-  in.has_state = latest_vehicle_state(in.state, in.state_time_us);
-  FlightCommandLink<float>& link = flight_command_link();
-  in.command = link.take(now_us).command;
-  in.has_link = link.has_link();
-  in.link_time_us = link.link_time_us();
-  BoardHealthFacts facts = board_health_facts();
-  facts.application_configured = facts.application_configured && g_configured;
-  in.health = board_health(facts, esc_status_link().evaluate(now_us));
-  in.position_dead_reckoned_us = 0;  // the state over CAN is measured whole, never dead-reckoned
-
-  g_mode = g_app.get().update_modes(in);
-  const bool answered = in.command.kind != CommandKind::kNone;
-  if (answered) note_answer(st.status, in.command.kind, g_mode.command_result);
-  st.status.mode = g_mode.mode;
-
-  const RotorCommand<float> command = run_rotors(g_mode, in.state, st);
+  const bool answered = update_modes(now_us, st);
+  const RotorCommand<float> command = run_rotors(g_mode, g_inputs.state, st);
   g_last_command = command;
   if (g_mode.drive == RotorDrive::kStopped) ++st.stop_commands;
   if (!send_rotor_command(command)) ++st.commands_not_sent;
-  if (g_status_schedule.send_now(now_us, answered)) {
-    ++st.node_status_due;
-    (void)send_node_status(flight_node_status(st.status, now_us));  // uptime: since the tick timer started
-  }
+  publish_status(now_us, answered, st);
 
   if (loops_alive(g_mode)) {
     fc::hal::stm32f405::kick_watchdog();
