@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "firmware/app/braking_offset.hpp"
 #include "firmware/app/failsafe_descent.hpp"
@@ -41,6 +42,17 @@ std::uint64_t s_to_us(T seconds) {
     // Q31.32 has no conversion to an integer type: the integer part of the rounded value
     // (non-negative for a valid time) is the raw value shifted by the fraction bits.
     return static_cast<std::uint64_t>(math::floor(seconds * T(1e6) + T(0.5)).raw()) >> T::kFractionBits;
+  } else if constexpr (std::is_same_v<T, float>) {
+    // The same truncation as a float -> uint64 conversion, without it: on the Cortex-M4F that
+    // conversion is libgcc's __aeabi_f2ulz, which works in soft double (about 2.4 kB of
+    // double routines in the flight image). Above 2^32 the split is exact: both halves are
+    // multiples of the value's ulp (>= 2^9) below 2^32, representable in 24 bits.
+    const float v = seconds * 1e6F + 0.5F;
+    constexpr float kTwo32 = 4294967296.0F;
+    if (v < kTwo32) return static_cast<std::uint32_t>(v);
+    const float high = math::floor(v / kTwo32);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(high)) << 32U) |
+           static_cast<std::uint32_t>(v - high * kTwo32);
   } else {
     return static_cast<std::uint64_t>(seconds * T(1e6) + T(0.5));
   }

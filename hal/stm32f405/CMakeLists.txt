@@ -21,6 +21,9 @@ target_include_directories(hal_stm32f405 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hal_stm32f405 PRIVATE fc_warnings)
 # Frames and call graph for tools/stack_usage.py (no effect on the code).
 target_compile_options(hal_stm32f405 PRIVATE -fstack-usage -fcallgraph-info=su)
+# Boot-time drivers for size (they run once, before the tick): the flight image's flash goes to
+# the flight application (firmware/app/stm32f405/README.md "Size").
+set_source_files_properties(clock.cpp fault.cpp reset_cause.cpp watchdog.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 
 # The flight image: its drivers are defined above, so it is added after them.
 add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/app/stm32f405 ${CMAKE_BINARY_DIR}/firmware/app/stm32f405)

@@ -57,6 +57,7 @@ add_executable(flight_mode_tests
   flight_mode_command_bus_test.cpp
   flight_mode_failsafe_test.cpp
   flight_mode_pose_loss_test.cpp
+  flight_mode_time_conversion_test.cpp
   flight_mode_transition_test.cpp
   flight_status_code_test.cpp
   reference_long_flight_test.cpp

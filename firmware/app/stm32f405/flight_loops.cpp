@@ -11,6 +11,16 @@
 #include "hal/stm32f405/tick_timer.hpp"
 #include "hal/stm32f405/watchdog.hpp"
 
+// This file is compiled for size (-Os, CMakeLists.txt: the mode machine's logic, the references
+// it builds and the boot's configuration are most of its code); the two control loops it
+// calls stay the core's (-O3, firmware/core_instantiations.cpp), not instantiated again here.
+// (The controller's configure() and reset(), boot and flight-start work, are instantiated
+// here for size; the loops' own callees only by the core.)
+extern template fc::RotorCommand<float> fc::FlightController<float>::attitude_tick(std::uint64_t,
+                                                                                    const fc::VehicleState<float>&, float);
+extern template void fc::FlightController<float>::position_tick(std::uint64_t, const fc::VehicleState<float>&,
+                                                                const fc::PositionReference<float>&);
+
 namespace fc::app {
 namespace {
 
@@ -25,7 +35,8 @@ struct PositionRequest {
 
 __attribute__((section(".ccm_bss"))) StaticObject<FlightApplication<float>> g_app;
 __attribute__((section(".ccm_bss"))) StaticObject<FlightControllerConfig<float>> g_config;
-__attribute__((section(".ccm_bss"))) StaticObject<FlightModeConfig<float>> g_mode_config;
+/// FlightModeConfig's defaults, a constant in flash (no code builds it).
+constexpr FlightModeConfig<float> kModeConfig{};
 __attribute__((section(".ccm_bss"))) StaticObject<ReferenceTrajectory<float>::Params> g_reference_shapes;
 // Not in .ccm_bss: its constant initialiser (slot indices 0, 1, 2) must be loaded.
 TripleBuffer<PositionRequest> g_position_request;
@@ -142,7 +153,7 @@ FlightApplication<float>::ConfigureResult prepare_flight_loops() {
   // start-up stack: the static stack bound stacks every interrupt level on top of it.
   FlightControllerConfig<float>& config = g_config.construct();
   apply_flight_configuration(config);
-  const auto result = app.configure(config, g_mode_config.construct(), g_reference_shapes.construct());
+  const auto result = app.configure(config, kModeConfig, g_reference_shapes.construct());
   g_position_divider = static_cast<std::uint64_t>(config.position_divider);
   g_configured = result == FlightApplication<float>::ConfigureResult::kOk;
   return result;
