@@ -51,7 +51,7 @@ add_custom_command(TARGET flight_stm32f405 POST_BUILD
 # has no CCM), a synthetic vehicle behind the real protocol code, semihosting output
 # (tests/target/semihosting.cpp). Run:
 #   qemu-system-arm -M netduinoplus2 -nographic -semihosting-config enable=on,target=native \
-#     -icount shift=0 -kernel build/stm32f405/firmware/app/stm32f405/flight_netduinoplus2_smoke.elf
+#     -icount shift=0,sleep=off -kernel build/stm32f405/firmware/app/stm32f405/flight_netduinoplus2_smoke.elf
 fc_image(flight_netduinoplus2_smoke netduinoplus2_memory.ld
   smoke/smoke_vehicle_link.cpp
   smoke/smoke_ground_station.cpp
