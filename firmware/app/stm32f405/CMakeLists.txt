@@ -10,9 +10,9 @@ add_library(flight_app_stm32f405 OBJECT flight_loops.cpp image_main.cpp)
 target_include_directories(flight_app_stm32f405 PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(flight_app_stm32f405 PRIVATE fc_core fc_protocol fc_warnings)
 target_compile_options(flight_app_stm32f405 PRIVATE ${FC_STACK_INFO})
-# The mode machine and the boot's configuration for size: at -O3 they made the image 61 kB,
-# beyond what leaves room for the estimator in the 64 KiB budget (README.md "Size"). The
-# control loops are the core's, compiled as before (flight_loops.cpp's extern templates).
+# The flight application for size: at -O3 the image was 61 kB, beyond what leaves room for the
+# estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
+# loops, instantiated in flight_loops.cpp, are -Os here too (the emulated images measure -O3).
 set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 # The receivers' per-frame glue (state, command, esc.Status) likewise.
 set_source_files_properties(vehicle_state_input.cpp vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")

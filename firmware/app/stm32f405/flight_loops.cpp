@@ -11,15 +11,9 @@
 #include "hal/stm32f405/tick_timer.hpp"
 #include "hal/stm32f405/watchdog.hpp"
 
-// This file is compiled for size (-Os, CMakeLists.txt: the mode machine's logic, the references
-// it builds and the boot's configuration are most of its code); the two control loops it
-// calls stay the core's (-O3, firmware/core_instantiations.cpp), not instantiated again here.
-// (The controller's configure() and reset(), boot and flight-start work, are instantiated
-// here for size; the loops' own callees only by the core.)
-extern template fc::RotorCommand<float> fc::FlightController<float>::attitude_tick(std::uint64_t,
-                                                                                    const fc::VehicleState<float>&, float);
-extern template void fc::FlightController<float>::position_tick(std::uint64_t, const fc::VehicleState<float>&,
-                                                                const fc::PositionReference<float>&);
+// This file is compiled for size (-Os, CMakeLists.txt; README.md "Size"): the mode machine, the
+// references, the boot's configuration and the controller's loops it instantiates here (their
+// weak definitions are the ones the image links, before the core's -O3 copies).
 
 namespace fc::app {
 namespace {
