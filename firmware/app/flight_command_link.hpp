@@ -70,7 +70,7 @@ class FlightCommandLink {
   /// the link at now_us.
   Taken take(std::uint64_t now_us) {
     while (count_ > 0) {
-      const Taken p = queue_[head_];
+      Taken p = queue_[head_];
       head_ = (head_ + 1) % queue_.size();
       --count_;
       has_link_ = true;

@@ -50,10 +50,11 @@ void follow(const FlightModeOutput<float>& mode) {
     return;
   }
   for (std::size_t i = 0; i < 3; ++i) {
-    g_vehicle.position_m[i] = mode.reference.position_m[static_cast<int>(i)];
-    g_vehicle.velocity_m_s[i] = mode.reference.velocity_m_s[static_cast<int>(i)];
+    // The vehicle's side works in double, as the plant's (it encodes with the plant's encoder).
+    g_vehicle.position_m[i] = static_cast<double>(mode.reference.position_m[static_cast<int>(i)]);
+    g_vehicle.velocity_m_s[i] = static_cast<double>(mode.reference.velocity_m_s[static_cast<int>(i)]);
   }
-  g_vehicle.euler_rad[2] = mode.reference.yaw_rad;
+  g_vehicle.euler_rad[2] = static_cast<double>(mode.reference.yaw_rad);
   if (g_vehicle.position_m[2] > 0.0) {  // the ground holds it up (z down)
     g_vehicle.position_m[2] = 0.0;
     g_vehicle.velocity_m_s[2] = 0.0;
