@@ -55,4 +55,44 @@ constexpr protocol::NodeHealth node_health_of(FlightMode mode) {
                                               : protocol::NodeHealth::kOk;
 }
 
+/// A command was judged: its kind and answer, and the answer count advanced (mod 8).
+constexpr void note_answer(FlightStatusCode& s, CommandKind kind, CommandResult result) {
+  s.last_command = kind;
+  s.last_result = result;
+  s.answer_count = static_cast<std::uint8_t>((s.answer_count + 1U) & 7U);
+}
+
+/// The NodeStatus of a flight controller node: `uptime_us` since its boot (or restart), the
+/// health of its mode, operational, the status code above.
+constexpr protocol::NodeStatusMessage flight_node_status(const FlightStatusCode& s, std::uint64_t uptime_us) {
+  protocol::NodeStatusMessage m;
+  m.uptime_s = static_cast<std::uint32_t>(uptime_us / 1'000'000U);
+  m.health = node_health_of(s.mode);
+  m.mode = protocol::NodeMode::kOperational;
+  m.vendor_specific_status_code = pack_flight_status(s);
+  return m;
+}
+
+/// When a flight controller node sends its NodeStatus, on its tick clock: at its first tick,
+/// then every kNodeStatusPeriodUs (after a gap in the clock: a period after the tick that ends
+/// it), and besides at once with each answer to a command (not moving the 1 Hz schedule).
+class NodeStatusSchedule {
+ public:
+  /// Whether to send one at this tick.
+  constexpr bool send_now(std::uint64_t now_us, bool answered) {
+    const bool due = !started_ || now_us >= next_us_;
+    if (!due) return answered;
+    next_us_ = (started_ ? next_us_ : now_us) + protocol::kNodeStatusPeriodUs;
+    if (next_us_ <= now_us) next_us_ = now_us + protocol::kNodeStatusPeriodUs;
+    started_ = true;
+    return true;
+  }
+  /// A restarted node sends on its next tick.
+  constexpr void restart() { started_ = false; }
+
+ private:
+  bool started_ = false;
+  std::uint64_t next_us_ = 0;
+};
+
 }  // namespace fc::app

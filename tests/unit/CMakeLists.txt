@@ -57,13 +57,17 @@ gtest_discover_tests(estimation_tests)
 # Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
 # the long-flight reference phase.
 add_executable(flight_mode_tests
+  board_health_test.cpp
   esc_health_test.cpp
+  flight_application_split_test.cpp
+  flight_command_link_test.cpp
   flight_mode_admission_test.cpp
   flight_mode_arming_test.cpp
   flight_mode_brake_test.cpp
   flight_mode_command_bus_test.cpp
   flight_mode_failsafe_test.cpp
   flight_mode_pose_loss_test.cpp
+  flight_mode_time_conversion_test.cpp
   flight_mode_transition_test.cpp
   flight_status_code_test.cpp
   reference_long_flight_test.cpp

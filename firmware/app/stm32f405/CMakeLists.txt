@@ -10,6 +10,12 @@ add_library(flight_app_stm32f405 OBJECT flight_loops.cpp image_main.cpp)
 target_include_directories(flight_app_stm32f405 PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(flight_app_stm32f405 PRIVATE fc_core fc_protocol fc_warnings)
 target_compile_options(flight_app_stm32f405 PRIVATE ${FC_STACK_INFO})
+# The flight application for size: at -O3 the image was 61 kB, beyond what leaves room for the
+# estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
+# loops, instantiated in flight_loops.cpp, are -Os here too (the emulated images measure -O3).
+set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+# The receivers' per-frame glue (state, command, esc.Status) likewise.
+set_source_files_properties(vehicle_state_input.cpp vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 
 # fc_image(NAME MEMORY_LD SOURCES...): one linked image with its map, next to the ELF.
 function(fc_image name memory_ld)
@@ -45,9 +51,10 @@ add_custom_command(TARGET flight_stm32f405 POST_BUILD
 # has no CCM), a synthetic vehicle behind the real protocol code, semihosting output
 # (tests/target/semihosting.cpp). Run:
 #   qemu-system-arm -M netduinoplus2 -nographic -semihosting-config enable=on,target=native \
-#     -icount shift=0 -kernel build/stm32f405/firmware/app/stm32f405/flight_netduinoplus2_smoke.elf
+#     -icount shift=0,sleep=off -kernel build/stm32f405/firmware/app/stm32f405/flight_netduinoplus2_smoke.elf
 fc_image(flight_netduinoplus2_smoke netduinoplus2_memory.ld
   smoke/smoke_vehicle_link.cpp
+  smoke/smoke_ground_station.cpp
   vehicle_state_input.cpp
   smoke/smoke_idle.cpp
   ${PROJECT_SOURCE_DIR}/tests/target/semihosting.cpp)
