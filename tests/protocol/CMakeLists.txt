@@ -6,12 +6,15 @@ add_executable(protocol_tests
   dronecan_id_test.cpp
   dsdl_bits_test.cpp
   esc_status_test.cpp
+  get_node_info_branches_test.cpp
   get_node_info_test.cpp
   mocap_pose_test.cpp
   node_status_test.cpp
   param_service_codec_test.cpp
+  param_services_branches_test.cpp
   raw_command_test.cpp
   raw_imu_test.cpp
+  restart_node_branches_test.cpp
   transfer_crc_test.cpp
   vehicle_state_fd_test.cpp
   vehicle_state_message_test.cpp
