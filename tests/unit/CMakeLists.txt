@@ -5,6 +5,7 @@ add_executable(core_tests
   attitude_kinematics_test.cpp
   barrier_gain_law_test.cpp
   composite_ndi_position_law_test.cpp
+  control_branches_test.cpp
   controller_log_test.cpp
   extended_state_observer_test.cpp
   filtered_differentiator_test.cpp
@@ -13,14 +14,19 @@ add_executable(core_tests
   flight_controller_configure_test.cpp
   flight_controller_observer_feed_test.cpp
   garbage_input_test.cpp
+  guidance_branches_test.cpp
   harmonic_disturbance_observer_test.cpp
   hdo_constant_mode_test.cpp
   hdo_feedforward_lead_test.cpp
   higher_order_sliding_mode_observer_test.cpp
   minimum_jerk_path_test.cpp
   ndi_attitude_law_test.cpp
+  observer_branches_test.cpp
   observer_gap_and_gate_test.cpp
+  position_observer_branches_test.cpp
+  ppc_barrier_branches_test.cpp
   ppc_position_law_test.cpp
+  prescribed_performance_branches_test.cpp
   prescribed_performance_test.cpp
   reference_kind_test.cpp
   reference_trajectory_test.cpp
@@ -47,16 +53,19 @@ gtest_discover_tests(estimation_tests)
 # Flight mode machine (issue 9: modes, pre-arm checks, failsafes, trajectory admission) and
 # the long-flight reference phase.
 add_executable(flight_mode_tests
+  braking_and_descent_test.cpp
   esc_health_test.cpp
   flight_mode_admission_test.cpp
   flight_mode_arming_test.cpp
   flight_mode_brake_test.cpp
   flight_mode_command_bus_test.cpp
+  flight_mode_config_test.cpp
   flight_mode_failsafe_test.cpp
   flight_mode_pose_loss_test.cpp
   flight_mode_transition_test.cpp
   flight_status_code_test.cpp
   reference_long_flight_test.cpp
+  trajectory_admission_branches_test.cpp
 )
 target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 target_include_directories(flight_mode_tests PRIVATE ${PROJECT_SOURCE_DIR})
