@@ -132,5 +132,40 @@ TEST(ParamServicesBranches, ExecuteOpcodeIsExactlySevenBytes) {
   EXPECT_FALSE(decode_execute_opcode_response(buf.data(), kExecuteOpcodeBytes + 1, resp));
 }
 
+TEST(ParamServicesBranches, AStreamCutBeforeATagOrALengthIsRefused) {
+  std::array<std::uint8_t, 512> buf{};
+  GetSetResponse m;
+  EXPECT_FALSE(decode_getset_response(buf.data(), 0, m));  // no value tag at all
+  const std::size_t n = encode_getset_response(full_response(), buf.data(), buf.size());
+  ASSERT_GT(n, 14U);
+  EXPECT_FALSE(decode_getset_response(buf.data(), 14, m));  // cut before max_value's tag
+  GetSetRequest s;
+  s.value.tag = ParamValueTag::kString;
+  ASSERT_EQ(encode_getset_request(s, buf.data(), buf.size()), 3U);
+  GetSetRequest back;
+  EXPECT_FALSE(decode_getset_request(buf.data(), 2, back));  // cut before the string's length
+}
+
+TEST(ParamServicesBranches, ANameLengthBeyondItsArrayGoesOutAtItsMaximum) {
+  std::array<std::uint8_t, 512> buf{};
+  GetSetRequest req;
+  req.name = ParamName::of(std::string(kParamNameMaxBytes, 'q'));
+  req.name.length = 200;  // a caller's error: at most 92 bytes go out
+  const std::size_t n = encode_getset_request(req, buf.data(), buf.size());
+  EXPECT_EQ(n, 2U + kParamNameMaxBytes);
+  GetSetRequest back;
+  ASSERT_TRUE(decode_getset_request(buf.data(), n, back));
+  EXPECT_EQ(back.name.length, kParamNameMaxBytes);
+}
+
+TEST(ParamServicesBranches, ExecuteOpcodeResponseCarriesARefusal) {
+  std::array<std::uint8_t, 16> buf{};
+  const ExecuteOpcodeResponse refused{0, false};
+  ASSERT_EQ(encode_execute_opcode_response(refused, buf.data(), buf.size()), kExecuteOpcodeBytes);
+  ExecuteOpcodeResponse back{0, true};
+  ASSERT_TRUE(decode_execute_opcode_response(buf.data(), kExecuteOpcodeBytes, back));
+  EXPECT_FALSE(back.ok);
+}
+
 }  // namespace
 }  // namespace fc::protocol

@@ -264,6 +264,8 @@ TYPED_TEST(GuidanceBranches, PaperHelixBeyondTheExactPhaseKeepsItsRadiusAndSpeed
   EXPECT_NEAR(std::hypot(as_double(r.velocity_m_s.x()), as_double(r.velocity_m_s.y())), 0.5, 1e-4);
   EXPECT_NEAR(as_double(r.position_m.x()), std::sin(500.0), 1e-3);
   EXPECT_NEAR(as_double(ref.paper_helix_phase_rad(T(1000))), std::remainder(500.0, 2.0 * std::numbers::pi), 1e-3);
+  // Below the exact phase: w t itself, unreduced (what every recorded experiment flew).
+  EXPECT_EQ(ref.paper_helix_phase_rad(T(10)), T(0.5) * T(10));
 }
 
 }  // namespace

@@ -96,12 +96,52 @@ TYPED_TEST(PositionObserverBranches, EsoIsNotStartedByANonFiniteFirstSampleAndAF
   EXPECT_EQ(late.disturbance_acceleration_m_s2().norm(), T(0));
 }
 
+TYPED_TEST(PositionObserverBranches, EsoGapAfterOrdinaryStepsKeepsTheConstantDisturbanceEstimate) {
+  using T = TypeParam;
+  ExtendedStateObserver<T> eso;
+  typename ExtendedStateObserver<T>::Params p;
+  p.max_step_s = T(0.02);
+  ASSERT_EQ(eso.configure(p), ExtendedStateObserver<T>::ConfigureResult::kOk);
+  // e_dot constant while the known input says -1 m/s^2 on x: the disturbance is +1 m/s^2.
+  PositionObserverInput<T> in;
+  in.known_acceleration_m_s2.x() = T(-1);
+  for (int n = 0; n < 400; ++n) eso.update(in, T(0.005));
+  const T before = eso.disturbance_acceleration_m_s2().x();
+  EXPECT_NEAR(as_double(before), 1.0, 1e-3);
+  // 100 ms without a sample: the constant model's exact propagation is "unchanged"; the
+  // re-anchor makes the closing step's innovation zero, so z2 does not move.
+  eso.update(in, T(0.1));
+  EXPECT_EQ(eso.gap_count(), 1U);
+  EXPECT_EQ(eso.disturbance_acceleration_m_s2().x(), before);
+}
+
 template <typename T>
 typename HarmonicDisturbanceObserver<T>::Params hdo_params() {
   typename HarmonicDisturbanceObserver<T>::Params p;
   p.disturbance_frequency_rad_s = Vec3<T>(T(0.94), T(0.94), T(0.94));
   p.max_step_s = T(0.02);
   return p;
+}
+
+TYPED_TEST(PositionObserverBranches, HdoConstantModeGainsPlaceTheQuadruplePole) {
+  using T = TypeParam;
+  HarmonicDisturbanceObserver<T> hdo;
+  typename HarmonicDisturbanceObserver<T>::Params p = hdo_params<T>();
+  p.constant_mode = true;
+  p.pole_rad_s = T(5);
+  p.disturbance_frequency_rad_s = Vec3<T>(T(1), T(2), T(0.5));
+  ASSERT_EQ(hdo.configure(p), HarmonicDisturbanceObserver<T>::ConfigureResult::kOk);
+  // l1 = 4 p, l4 = p^4 / w^2, l2 = 6 p^2 - w^2 - l4, l3 = 4 p (p^2 - w^2) / w (header).
+  const double pole = 5.0;
+  const double w[3] = {1.0, 2.0, 0.5};
+  for (int i = 0; i < 3; ++i) {
+    const double l4 = std::pow(pole, 4) / (w[i] * w[i]);
+    const double scale = std::fmax(1.0, l4);
+    EXPECT_NEAR(as_double(hdo.gains().l1[i]), 4 * pole, 1e-4) << i;
+    EXPECT_NEAR(as_double(hdo.gains().l4[i]), l4, 1e-5 * scale) << i;
+    EXPECT_NEAR(as_double(hdo.gains().l2[i]), 6 * pole * pole - w[i] * w[i] - l4, 1e-5 * scale) << i;
+    EXPECT_NEAR(as_double(hdo.gains().l3[i]), 4 * pole * (pole * pole - w[i] * w[i]) / w[i], 1e-4) << i;
+  }
 }
 
 TYPED_TEST(PositionObserverBranches, HdoRefusesEachBadTermAndKeepsItsGains) {
