@@ -79,10 +79,12 @@ TYPED_TEST(PpcBarrierBranches, ErrorFilterStartsOnAFiniteErrorHoldsOnBadStepsAnd
   // 0.1 s later toward 0.4: x += 0.1 / 0.2 (0.4 - 0.2) = 0.3.
   law.update(at<T>(T(1.1), Vec3<T>(T(0.4), T(0), T(0))));
   EXPECT_NEAR(as_double(law.barrier_error_m().x()), 0.3, 1e-6);
-  // tau = 0: the instantaneous error.
+  // tau = 0: the filter is off. beta is taken from the input's own error (by reference,
+  // barrier_gain_law_test.cpp checks the gain), and the filter's state stays where reset()
+  // left it.
   PpcPositionLaw<T> instantaneous = make_law<T>(T(0));
   instantaneous.update(at<T>(T(1), Vec3<T>(T(0.1), T(0.2), T(0.3))));
-  EXPECT_EQ(instantaneous.barrier_error_m().z(), T(0.3));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(instantaneous.barrier_error_m()[i], T(0)) << "axis " << i;
 }
 
 }  // namespace
