@@ -166,26 +166,20 @@ int FcNode<T>::run_lockstep() {
       if (placed.new_source) {
         // The old source's state is lost on this tick (each program's state-loss rule:
         // paper-experiment fails safe, the commanded program leaves a flying mode for the
-        // failsafe descent); the new source's state counts from its next sample on.
+        // failsafe descent); the new source's state counts from its first valid sample on.
+        // Its sample sits one period after the last tick: no gap to tick through.
         source_state_lost_ = true;
-        if (valid) last_valid_sample_us_ = sample_us;
-        tick(sample_us, last_valid_sample_us_, transfer_id);
-        answer_node_info(sample_us);
-        if (valid) source_state_lost_ = false;
-        sample_clock_.ticked(sample_us);
-        ++lockstep_ticks_;
-        continue;
-      }
-      if (ticked_any && sample_us == ticked_sample_us) {
+      } else if (ticked_any && sample_us == ticked_sample_us) {
         // The plant sent this sample again (its wait for our command timed out): answer
         // the new transfer ID with the command already computed for it.
         send_command(last_command_, transfer_id);
         ++repeated_answers_;
         continue;
+      } else if (ticked_any && sample_us > ticked_sample_us + kPeriodUs) {
+        // A gap before this sample (valid or not: an invalid one ticks too) is ticked through
+        // first, on the state held so far, so the state-age rule sees every millisecond.
+        tick_through_sample_gap(ticked_sample_us, sample_us);
       }
-      // A gap before this sample (valid or not: an invalid one ticks too) is ticked through
-      // first, on the state held so far, so the state-age rule sees every millisecond.
-      if (ticked_any && sample_us > ticked_sample_us + kPeriodUs) tick_through_sample_gap(ticked_sample_us, sample_us);
       if (valid) {
         last_valid_sample_us_ = sample_us;
       } else {
