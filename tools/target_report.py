@@ -419,14 +419,156 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
     return section, checks
 
 
+# The timing image's stand-ins for the HAL and vehicle_link.cpp (tests/target/emulated_flight_timing.cpp):
+# the only functions it shares by name with the flight image that may differ from the flight image's.
+TIMING_STAND_INS = (
+    "fc::app::board_health_facts()", "fc::app::drain_vehicle_link()",
+    "fc::app::send_node_status(", "fc::app::send_rotor_command(", "fc::hal::image_main()",
+    "fc::hal::stm32f405::TickTimer::", "fc::hal::stm32f405::tick_timer()", "fc::hal::stm32f405::kick_watchdog()",
+    # The vector table's handlers: the timing image links start-up's weak defaults (no HAL).
+    "BusFault_Handler", "CAN1_RX0_IRQHandler", "HardFault_Handler", "MemManage_Handler", "TIM2_IRQHandler",
+    "UsageFault_Handler", "EXTI0_IRQHandler",
+)
+# The parts of one 1 ms in the order the image runs them (emulated_flight_timing.cpp).
+TIMING_PARTS = ("can_rx_isr", "drain", "inputs", "modes", "attitude", "raw_command", "node_status", "rest", "position")
+
+
+def code_sizes(elf):
+    """Function name -> size of every code symbol (the first of a name)."""
+    text = subprocess.run(["arm-none-eabi-nm", "-S", "-C", elf], check=True, capture_output=True, text=True).stdout
+    out = {}
+    for line in text.splitlines():
+        m = re.match(r"^[0-9a-f]+ ([0-9a-f]+) [tTwW] (.*)$", line)
+        if m:
+            out.setdefault(m.group(2), int(m.group(1), 16))
+    return out
+
+
+def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_s=30):
+    """The flight image's per-tick work on the emulated M4F (emulated_flight_timing*: the flight
+    image's -Os objects driven tick by tick through a scripted mission, docs/target.md "The flight
+    application's 1 ms"): the per-part table of the worst 1 ms, each part's worst, and the checks.
+    The 8 400-instruction budget is reported (budget_met), not a check: measured beyond it, it is
+    the issue's open finding, not a broken build."""
+    parts, by_command, fields, worst_ms, run = {}, {}, {}, {}, {}
+    for line in open(log_path, encoding="ascii", errors="replace"):
+        p = line.split()
+        if not p:
+            continue
+        if p[0] == "ft_part" and len(p) == 4:
+            parts[p[1]] = {"insn_max": int(p[2]), "at_tick": int(p[3])}
+        elif p[0] == "ft_modes_command" and len(p) == 4:
+            by_command[p[1]] = {"insn_max": int(p[2]), "at_tick": int(p[3])}
+        elif p[0] in ("ft_worst_ms", "ft_worst_ms_tail"):
+            for i in range(1, len(p) - 1, 2):
+                worst_ms[p[i]] = int(p[i + 1])
+        elif p[0] in ("ft_helix_s", "ft_ticks", "ft_status", "ft_link", "ft_instructions_total"):
+            if p[0] in ("ft_helix_s", "ft_ticks", "ft_instructions_total"):  # "ft_KEY N [k v]..."
+                run[p[0][3:]] = int(p[1])
+                rest = p[2:]
+            else:  # "ft_KEY k v [k v]..."
+                rest = p[1:]
+            for i in range(0, len(rest) - 1, 2):
+                run[rest[i]] = int(rest[i + 1])
+        elif p[0] == "ft_mission":
+            run["mission_done"] = int(p[2])
+            run["mission_failed_step"] = p[4]
+            run["commands_retried"] = int(p[6])
+        elif p[0] == "ft_mode_entries":
+            run["mode_entries"] = [int(x) for x in p[1:]]
+        elif len(p) == 2 and p[0] in ("done", "stack_high_water_bytes"):
+            fields[p[0]] = int(p[1])
+    ticks = run.get("ticks", 0)
+    total = worst_ms.get("total")
+    flight_sizes, timing_sizes = code_sizes(flight_elf), code_sizes(timing_elf)
+    common = sorted(set(flight_sizes) & set(timing_sizes))
+    differing = [n for n in common if flight_sizes[n] != timing_sizes[n] and not n.startswith(TIMING_STAND_INS)]
+    loops_can = None if total is None else total - worst_ms.get("modes", 0) - worst_ms.get("node_status", 0)
+    section = {
+        "image": "emulated_flight_timing (the flight image's flight_loops_stm32f405 objects, -Os), "
+                 "qemu-system-arm -M netduinoplus2 -icount shift=0",
+        "statement": f"measured maximum over {ticks} ticks ({ticks / 1000.0:.1f} s of simulated time, "
+                     f"{run.get('lemniscate_s')} s of it on the lemniscate, {run.get('helix_s')} s on the helix) of one "
+                     "scripted mission; not a bound",
+        "mission": "arm, takeoff 1 m, hover, goto, start-reference lemniscate, hold, start-reference waypoints, "
+                   "start-reference helix, hold, land, disarmed on touchdown; vehicle: a kinematic follower of the "
+                   "reference",
+        "simulated_s": ticks / 1000.0,
+        "drain_frames_per_tick": "16 (its maximum): 1 FlightCommand, 3 state, 4 x 3 esc.Status",
+        "run": run,
+        "worst_1ms": {"at_tick": worst_ms.get("tick"), "split": bool(worst_ms.get("split")),
+                      "insn_per_part": {k: worst_ms.get(k) for k in TIMING_PARTS}, "total_insn": total,
+                      "cpu_pct_at_168mhz": None if total is None else 100.0 * total / (CPU_HZ * TICK_PERIOD_S),
+                      "cpu_pct_at_168mhz_with_cpi_assumed": None if total is None
+                      else 100.0 * total * CPI_ASSUMED / (CPU_HZ * TICK_PERIOD_S),
+                      "without_mode_machine_and_node_status_insn": loops_can},
+        "insn_max_per_part": parts,
+        "modes_insn_max_by_command": by_command,
+        "budget_insn": TICK_INSN_LIMIT,
+        "budget_met": total is not None and total <= TICK_INSN_LIMIT,
+        "code_identity": {"functions_in_both_images": len(common), "differing_beyond_the_stand_ins": differing},
+        "not_counted": ["exception entry and exit (12 cycles each, plus lazy FPU stacking)",
+                        "the CAN receive interrupt's FIFO register reads (netduinoplus2 has no bxCAN): its ring "
+                        "pushes are counted", "the transmit mailbox writes of try_send()",
+                        "TickTimer::now_us()'s masked read (the stand-in returns a variable)"],
+    }
+    frames = run.get("frames", 0)
+    entries = run.get("mode_entries", [])
+    checks = [
+        (f"flight timing: the mission ran to the end ({ticks} ticks, {run.get('lemniscate_ticks')} on the lemniscate, "
+         f"{run.get('helix_ticks')} on the helix, {run.get('position_runs')} position runs, no position overrun, "
+         f"no failsafe, the watchdog kicked every tick)",
+         fields.get("done") == 1 and run.get("mission_done") == 1 and run.get("helix_ticks") == helix_s * 1000
+         and run.get("lemniscate_ticks") == lemniscate_s * 1000 and len(entries) == 8 and entries[6] == 0
+         and entries[7] == 0 and run.get("position_overruns") == 0 and run.get("watchdog_kicks") == ticks
+         and ticks > 0),
+        (f"flight timing: the drain at its maximum, 16 frames on each of the {ticks} ticks ({frames} frames, "
+         f"{run.get('states')} state transfers, {run.get('receiver_rejections')} rejections)",
+         frames == 16 * ticks and run.get("states") == ticks and run.get("receiver_rejections") == 0),
+        (f"flight timing: the code counted is the flight image's: {len(common)} functions in both, the same size "
+         f"apart from the stand-ins" + (f"; differing: {differing}" if differing else ""),
+         len(common) > 200 and not differing),
+        ("flight timing: every part measured, the worst 1 ms split into its parts, each admitting command "
+         "(takeoff, goto, start-reference) judged on a split tick",
+         all(parts.get(k, {}).get("insn_max", 0) > 0 for k in TIMING_PARTS) and bool(worst_ms.get("split"))
+         and all(k in by_command for k in ("takeoff", "goto", "start-reference"))),
+    ]
+    return section, checks
+
+
+def report_budget(section, label):
+    """The issue's 8 400-instruction budget against the measured worst 1 ms: printed, not a check."""
+    w = section["worst_1ms"]
+    parts = ", ".join(f"{k} {v}" for k, v in w["insn_per_part"].items())
+    verdict = "within" if section["budget_met"] else "EXCEEDS"
+    print(f"BUDGET {label}: worst 1 ms {w['total_insn']} instructions {verdict} the budget of {section['budget_insn']} "
+          f"({section['statement']}; {parts}; without the mode machine and NodeStatus "
+          f"{w['without_mode_machine_and_node_status_insn']})")
+
+
+def flight_timing_only(args):
+    section, checks = flight_timing_section(args.flight_timing_log, args.flight_timing_elf, args.flight_elf,
+                                            args.flight_timing_lemniscate_s)
+    with open(args.out, "w") as f:
+        json.dump({"flight_application_timing": section}, f, indent=1)
+    failed = 0
+    for name, ok in checks:
+        print(("PASS " if ok else "FAIL ") + name)
+        failed += 0 if ok else 1
+    report_budget(section, f"flight application ({section['simulated_s']:.0f} s simulated, "
+                           f"{args.flight_timing_lemniscate_s} s of lemniscate)")
+    print(f"wrote {args.out}: {len(checks) - failed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--log", required=True)
-    ap.add_argument("--host-csv", required=True)
+    ap.add_argument("--log")
+    ap.add_argument("--host-csv")
     ap.add_argument("--flight-elf", required=True)
-    ap.add_argument("--emulated-elf", required=True)
-    ap.add_argument("--flight-stack-json", required=True)
-    ap.add_argument("--emulated-stack-json", required=True)
+    ap.add_argument("--emulated-elf")
+    ap.add_argument("--flight-stack-json")
+    ap.add_argument("--emulated-stack-json")
     ap.add_argument("--m3-dir", help="the FPU-less Cortex-M3 outputs of tools/target (fixed_point section)")
     ap.add_argument("--m3-fixed-elf")
     ap.add_argument("--m3-softfloat-elf")
@@ -434,8 +576,19 @@ def main():
     ap.add_argument("--estimator-elf")
     ap.add_argument("--profiles-log", help="emulated_profiles_flight's log (flight_configuration section)")
     ap.add_argument("--profiles-stack-json")
+    ap.add_argument("--flight-timing-log", help="emulated_flight_timing's log (flight_application_timing section)")
+    ap.add_argument("--flight-timing-elf")
+    ap.add_argument("--flight-timing-lemniscate-s", type=int, default=10)
+    ap.add_argument("--flight-timing-only", action="store_true",
+                    help="only the flight_application_timing section (tools/target --long), written to --out")
     ap.add_argument("--out", default="out/target/report.json")
     args = ap.parse_args()
+    if args.flight_timing_only:
+        return flight_timing_only(args)
+    missing = [a for a in ("log", "host_csv", "flight_elf", "emulated_elf", "flight_stack_json", "emulated_stack_json")
+               if getattr(args, a) is None]
+    if missing:
+        ap.error("required: " + ", ".join("--" + a.replace("_", "-") for a in missing))
 
     log = parse_log(args.log)
     sizes = section_sizes(args.flight_elf)
@@ -500,6 +653,10 @@ def main():
     if args.profiles_log:
         report["flight_configuration"], profile_checks = flight_configuration_section(
             args.profiles_log, args.profiles_stack_json, protocol_max)
+    timing_checks = []
+    if args.flight_timing_log:
+        report["flight_application_timing"], timing_checks = flight_timing_section(
+            args.flight_timing_log, args.flight_timing_elf, args.flight_elf, args.flight_timing_lemniscate_s)
     with open(args.out, "w") as f:
         json.dump(report, f, indent=1)
 
@@ -521,7 +678,7 @@ def main():
         (f"static stack bound {emulated_static} B >= measured high-water {log['stack_high_water_bytes']} B "
          "(emulated image)", emulated_static >= log["stack_high_water_bytes"]),
         ("no double-precision call from the float core (whole flight image; float instantiations of the emulated image)" + (f": {helpers}" if helpers else ""), not helpers),
-    ] + profile_checks + fixed_checks + estimator_checks
+    ] + profile_checks + fixed_checks + estimator_checks + timing_checks
     failed = 0
     for name, ok in checks:
         print(("PASS " if ok else "FAIL ") + name)
@@ -544,6 +701,8 @@ def main():
         e = report["estimator"]
         print(f"estimator on the M4F: worst 1 ms {e['worst_1ms_insn']} instructions with both loops and the CAN work "
               f"({e['cpu_pct_at_168mhz']:.2f} % of 1 ms at 168 MHz, 1 CPI); budget {e['budget_insn']}")
+    if "flight_application_timing" in report:
+        report_budget(report["flight_application_timing"], "flight application (tools/target's mission)")
     print(f"{len(checks) - failed} passed, {failed} failed")
     return 0 if failed == 0 else 1
 

@@ -109,6 +109,35 @@ fc_add_m4f_image(emulated_profiles_flight SOURCES emulated_m3_flight.cpp OBJECTS
 # flight (estimator_replay_record.cpp); no plant in the image (docs/target.md).
 fc_add_m4f_image(emulated_estimator_replay SOURCES emulated_estimator_replay.cpp)
 
+# The flight image's per-tick work, counted per part over a scripted mission: the image's own
+# -Os objects (flight_loops_stm32f405), linked before anything else that could bring another
+# copy of their inline and template functions; the HAL and the CAN side stood in for
+# (emulated_flight_timing.cpp). A mission with 10 s of lemniscate (tools/target) and one with an
+# hour of it (tools/target --long), both with 30 s of helix.
+function(fc_add_timing_image name lemniscate_s)
+  add_executable(${name} $<TARGET_OBJECTS:flight_loops_stm32f405> emulated_flight_timing.cpp
+    $<TARGET_OBJECTS:m4f_harness> $<TARGET_OBJECTS:hal_stm32f405_startup>)
+  fc_m4f_flags(${name})
+  target_compile_definitions(${name} PRIVATE FC_TIMING_LEMNISCATE_S=${lemniscate_s})
+  target_link_options(${name} PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
+    -Wl,-Map=$<TARGET_FILE:${name}>.map -specs=nosys.specs)
+  fc_forbid_heap(${name})
+endfunction()
+fc_add_timing_image(emulated_flight_timing 10)
+fc_add_timing_image(emulated_flight_timing_long 3600)
+set_target_properties(emulated_flight_timing_long PROPERTIES EXCLUDE_FROM_ALL TRUE)
+# The comparison of tools/target --long: the same mission with the same two sources compiled
+# at -O3 here (the directory's -Os property does not reach this one) instead of the image's objects.
+add_executable(emulated_flight_timing_o3 EXCLUDE_FROM_ALL
+  ${PROJECT_SOURCE_DIR}/firmware/app/stm32f405/flight_loops.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/app/stm32f405/vehicle_state_input.cpp
+  emulated_flight_timing.cpp $<TARGET_OBJECTS:m4f_harness> $<TARGET_OBJECTS:hal_stm32f405_startup>)
+fc_m4f_flags(emulated_flight_timing_o3)
+target_compile_options(emulated_flight_timing_o3 PRIVATE -O3)
+target_link_options(emulated_flight_timing_o3 PRIVATE ${FC_EMULATED_LINK_SCRIPTS}
+  -Wl,-Map=$<TARGET_FILE:emulated_flight_timing_o3>.map -specs=nosys.specs)
+fc_forbid_heap(emulated_flight_timing_o3)
+
 # Must fail to link (see heap_canary.cpp); excluded from `all`.
 add_executable(heap_canary EXCLUDE_FROM_ALL heap_canary.cpp $<TARGET_OBJECTS:hal_stm32f405_startup>)
 target_include_directories(heap_canary PRIVATE ${PROJECT_SOURCE_DIR})
