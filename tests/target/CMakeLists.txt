@@ -110,12 +110,14 @@ fc_add_m4f_image(emulated_profiles_flight SOURCES emulated_m3_flight.cpp OBJECTS
 fc_add_m4f_image(emulated_estimator_replay SOURCES emulated_estimator_replay.cpp)
 
 # The flight image's per-tick work, counted per part over a scripted mission: the image's own
-# -Os objects (flight_loops_stm32f405), linked before anything else that could bring another
-# copy of their inline and template functions; the HAL and the CAN side stood in for
+# -Os loops (flight_loops_stm32f405) and the link's receiving side compiled as in the image
+# (vehicle_state_input_stm32f405), linked before anything else that could bring another copy of
+# their inline and template functions; the HAL and the CAN side stood in for
 # (emulated_flight_timing.cpp). A mission with 10 s of lemniscate (tools/target) and one with an
 # hour of it (tools/target --long), both with 30 s of helix.
 function(fc_add_timing_image name lemniscate_s)
-  add_executable(${name} $<TARGET_OBJECTS:flight_loops_stm32f405> emulated_flight_timing.cpp
+  add_executable(${name} $<TARGET_OBJECTS:flight_loops_stm32f405> $<TARGET_OBJECTS:vehicle_state_input_stm32f405>
+    emulated_flight_timing.cpp
     $<TARGET_OBJECTS:m4f_harness> $<TARGET_OBJECTS:hal_stm32f405_startup>)
   fc_m4f_flags(${name})
   target_compile_definitions(${name} PRIVATE FC_TIMING_LEMNISCATE_S=${lemniscate_s})

@@ -5,19 +5,24 @@
 # and fc_protocol get them from firmware/CMakeLists.txt).
 set(FC_STACK_INFO -fstack-usage -fcallgraph-info=su)
 
-# The loops and the link's receiving side (flight_loops_stm32f405), shared by the flight image,
-# the smoke image and the emulated timing image (tests/target/emulated_flight_timing.cpp, which
-# counts these very objects); the boot sequence (flight_app_stm32f405), flight and smoke image.
-add_library(flight_loops_stm32f405 OBJECT flight_loops.cpp vehicle_state_input.cpp)
+# The loops (flight_loops_stm32f405), shared by the flight image, the smoke image and the emulated
+# timing image (tests/target/emulated_flight_timing.cpp, which counts this very object); the boot
+# sequence (flight_app_stm32f405), flight and smoke image. The link's receiving side is compiled
+# per image (as a source of each, so the images keep their link order); the timing image's copy,
+# vehicle_state_input_stm32f405, has the same source and flags (tools/target_report.py checks that
+# every function it shares with the flight image has the same size).
+add_library(flight_loops_stm32f405 OBJECT flight_loops.cpp)
 add_library(flight_app_stm32f405 OBJECT image_main.cpp)
-foreach(lib flight_loops_stm32f405 flight_app_stm32f405)
+add_library(vehicle_state_input_stm32f405 OBJECT vehicle_state_input.cpp)
+foreach(lib flight_loops_stm32f405 flight_app_stm32f405 vehicle_state_input_stm32f405)
   target_include_directories(${lib} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${lib} PRIVATE fc_core fc_protocol fc_warnings)
   target_compile_options(${lib} PRIVATE ${FC_STACK_INFO})
 endforeach()
 # The flight application for size: at -O3 the image was 61 kB, beyond what leaves room for the
 # estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
-# loops, instantiated in flight_loops.cpp, are -Os here too (the emulated images measure -O3).
+# loops, instantiated in flight_loops.cpp, are -Os here too (the emulated helix, profiles and
+# estimator images measure the core's -O3 copies; emulated_flight_timing counts these).
 set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 # The receivers' per-frame glue (state, command, esc.Status) likewise.
 set_source_files_properties(vehicle_state_input.cpp vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
@@ -41,7 +46,7 @@ function(fc_image name memory_ld)
   fc_forbid_heap(${name})
 endfunction()
 
-fc_image(flight_stm32f405 stm32f405_memory.ld vehicle_link.cpp idle_wfi.cpp)
+fc_image(flight_stm32f405 stm32f405_memory.ld vehicle_link.cpp vehicle_state_input.cpp idle_wfi.cpp)
 add_custom_command(TARGET flight_stm32f405 POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:flight_stm32f405> ${CMAKE_CURRENT_BINARY_DIR}/flight_stm32f405.bin
   COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:flight_stm32f405> ${CMAKE_CURRENT_BINARY_DIR}/flight_stm32f405.hex
@@ -61,5 +66,6 @@ add_custom_command(TARGET flight_stm32f405 POST_BUILD
 fc_image(flight_netduinoplus2_smoke netduinoplus2_memory.ld
   smoke/smoke_vehicle_link.cpp
   smoke/smoke_ground_station.cpp
+  vehicle_state_input.cpp
   smoke/smoke_idle.cpp
   ${PROJECT_SOURCE_DIR}/tests/target/semihosting.cpp)
