@@ -497,7 +497,8 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
         "drain_frames_per_tick": "16 (its maximum): 1 FlightCommand, 3 state, 4 x 3 esc.Status",
         "run": run,
         "worst_1ms": {"at_tick": worst_ms.get("tick"), "split": bool(worst_ms.get("split")),
-                      "insn_per_part": {k: worst_ms.get(k) for k in TIMING_PARTS}, "total_insn": total,
+                      "insn_per_part": {k: worst_ms.get(k) for k in TIMING_PARTS}, "tim2_insn": worst_ms.get("tim2"),
+                      "total_insn": total,
                       "cpu_pct_at_168mhz": None if total is None else 100.0 * total / (CPU_HZ * TICK_PERIOD_S),
                       "cpu_pct_at_168mhz_with_cpi_assumed": None if total is None
                       else 100.0 * total * CPI_ASSUMED / (CPU_HZ * TICK_PERIOD_S),
