@@ -1,10 +1,12 @@
 // The flight image's per-tick work on the emulated Cortex-M4F (qemu-system-arm -M netduinoplus2
 // -icount shift=0), counted per part in instructions (instruction_counter.hpp), over a scripted
 // mission through the mode machine. The flight application is not rebuilt here: the image links
-// the flight image's own objects (flight_loops_stm32f405: flight_loops.cpp and
-// vehicle_state_input.cpp at -Os, with the mode machine, the references and the controller's
-// loops they instantiate) and calls their on_tick() / on_deferred_tick() from thread mode as
-// TIM2 and EXTI0 would, one after the other within each 1 ms. What this file supplies instead
+// the flight image's own object flight_loops_stm32f405 (flight_loops.cpp at -Os, with the mode
+// machine, the references and the controller's loops it instantiates) and vehicle_state_input.cpp
+// compiled with the flight image's flags (vehicle_state_input_stm32f405), and calls their
+// on_tick() / on_deferred_tick() from thread mode as TIM2 and EXTI0 would, one after the other
+// within each 1 ms (tools/target_report.py checks the functions it shares with the flight image
+// have the same sizes there). What this file supplies instead
 // of the HAL and vehicle_link.cpp (netduinoplus2 has no CAN, and TIM2 is the counter here):
 //  - the tick timer's time, its deferred request and busy flag (TickTimer's members), the
 //    watchdog kick;
@@ -356,7 +358,7 @@ struct Millisecond {
 
 struct Worst {
   Maximum can_rx_isr, drain, inputs, modes, attitude, modes_and_attitude, raw_command, node_status, rest, tim2, position,
-      total, loops_reference_can;
+      total, total_without_node_status;
   Maximum modes_without_command, drain_command_frame, drain_state_transfer, drain_esc_status_transfer;
   Maximum modes_by_command[app::kCommandKindCount];
   Millisecond worst_ms{};
@@ -467,9 +469,9 @@ bool fly(std::uint32_t overhead) {
     w.rest.add(ms.rest, k);
     w.tim2.add(ms.tim2, k);
     if (ms.position > 0U) w.position.add(ms.position, k);
-    // Loops + reference + CAN work: the whole 1 ms without the mode machine's own logic is not
-    // separable (the machine samples the reference), so this is the whole 1 ms less NodeStatus.
-    w.loops_reference_can.add(ms.total() - ms.node_status, k);
+    // The mode machine's own logic is not separable from its reference sample, so "loops +
+    // reference + CAN work" has no part of its own: the whole 1 ms less NodeStatus bounds it.
+    w.total_without_node_status.add(ms.total() - ms.node_status, k);
     if (ms.total() > w.total.value) w.worst_ms = ms, w.worst_ms_tick = k;
     w.total.add(ms.total(), k);
   }
@@ -511,7 +513,7 @@ bool fly(std::uint32_t overhead) {
   print("rest", w.rest);
   print("tim2", w.tim2);
   print("position", w.position);
-  print("loops_reference_can", w.loops_reference_can);
+  print("total_without_node_status", w.total_without_node_status);
   print("total", w.total);
   for (std::size_t i = 0; i < app::kCommandKindCount; ++i) {
     const Maximum& m = w.modes_by_command[i];
