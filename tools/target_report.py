@@ -444,12 +444,13 @@ def code_sizes(elf):
     return out
 
 
-def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_s=30):
+def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_s=30, same_code=True):
     """The flight image's per-tick work on the emulated M4F (emulated_flight_timing*: the flight
     image's -Os objects driven tick by tick through a scripted mission, docs/target.md "The flight
     application's 1 ms"): the per-part table of the worst 1 ms, each part's worst, and the checks.
     The 8 400-instruction budget is reported (budget_met), not a check: measured beyond it, it is
-    the issue's open finding, not a broken build."""
+    the issue's open finding, not a broken build. same_code=False: a comparison build of other
+    code (the -O3 one), whose functions are not the flight image's; the identity check is left out."""
     parts, by_command, fields, worst_ms, run = {}, {}, {}, {}, {}
     for line in open(log_path, encoding="ascii", errors="replace"):
         p = line.split()
@@ -526,9 +527,12 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
         (f"flight timing: the drain at its maximum, 16 frames on each of the {ticks} ticks ({frames} frames, "
          f"{run.get('states')} state transfers, {run.get('receiver_rejections')} rejections)",
          frames == 16 * ticks and run.get("states") == ticks and run.get("receiver_rejections") == 0),
-        (f"flight timing: the code counted is the flight image's: {len(common)} functions in both, the same size "
-         f"apart from the stand-ins" + (f"; differing: {differing}" if differing else ""),
-         len(common) > 200 and not differing),
+    ]
+    if same_code:
+        checks.append((f"flight timing: the code counted is the flight image's: {len(common)} functions in both, the "
+                       f"same size apart from the stand-ins" + (f"; differing: {differing}" if differing else ""),
+                       len(common) > 200 and not differing))
+    checks += [
         ("flight timing: every part measured, the worst 1 ms split into its parts, each admitting command "
          "(takeoff, goto, start-reference) judged on a split tick",
          all(parts.get(k, {}).get("insn_max", 0) > 0 for k in TIMING_PARTS) and bool(worst_ms.get("split"))
@@ -549,7 +553,8 @@ def report_budget(section, label):
 
 def flight_timing_only(args):
     section, checks = flight_timing_section(args.flight_timing_log, args.flight_timing_elf, args.flight_elf,
-                                            args.flight_timing_lemniscate_s)
+                                            args.flight_timing_lemniscate_s,
+                                            same_code=not args.flight_timing_other_code)
     with open(args.out, "w") as f:
         json.dump({"flight_application_timing": section}, f, indent=1)
     failed = 0
@@ -580,6 +585,8 @@ def main():
     ap.add_argument("--flight-timing-log", help="emulated_flight_timing's log (flight_application_timing section)")
     ap.add_argument("--flight-timing-elf")
     ap.add_argument("--flight-timing-lemniscate-s", type=int, default=10)
+    ap.add_argument("--flight-timing-other-code", action="store_true",
+                    help="the timing log is of a comparison build, not of the flight image's code (no identity check)")
     ap.add_argument("--flight-timing-only", action="store_true",
                     help="only the flight_application_timing section (tools/target --long), written to --out")
     ap.add_argument("--out", default="out/target/report.json")
