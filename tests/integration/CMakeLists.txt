@@ -27,6 +27,10 @@ gtest_discover_tests(fixed_point_flight_tests)
 add_executable(fixed_point_range_probe_test fixed_point_range_probe_test.cpp)
 target_link_libraries(fixed_point_range_probe_test PRIVATE fc_core sil_plant GTest::gtest_main fc_warnings)
 gtest_discover_tests(fixed_point_range_probe_test)
+# The fixed tick's calls per operation (a measurement tool run by hand, not a ctest:
+# docs/fixed-point.md "Where the tick's instructions go").
+add_executable(fixed_point_op_profile fixed_point_op_profile.cpp)
+target_link_libraries(fixed_point_op_profile PRIVATE fc_core sil_plant fc_warnings)
 
 # The pose-loss failsafe on the onboard estimator, flown in process over a ground plane
 # (docs/flight-modes.md section 3b).

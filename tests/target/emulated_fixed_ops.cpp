@@ -38,6 +38,9 @@ FC_OP1(op_pow23, fc::math::signed_pow_two_thirds(a))
 FC_OP1(op_exp, fc::math::exp(a / Q32(1000)))
 FC_OP1(op_log, fc::math::log(fc::math::abs(a)))
 FC_OP1(op_atanh, fc::math::atanh(a / Q32(1000000)))
+FC_OP1(op_asin, fc::math::asin(a / Q32(300000)))
+FC_OP1(op_wrap_pi, fc::math::wrap_pi(a))
+FC_OP2(op_fma, fc::math::fma(a, b, a))
 
 template <typename F>
 void measure(const char* name, std::uint32_t overhead, F f) {
@@ -71,6 +74,9 @@ void measure(const char* name, std::uint32_t overhead, F f) {
   measure("exp_incl_div", overhead, [](Q32 a, Q32) { return op_exp(a); });
   measure("log", overhead, [](Q32 a, Q32) { return op_log(a); });
   measure("atanh_incl_div", overhead, [](Q32 a, Q32) { return op_atanh(a); });
+  measure("asin_incl_div", overhead, [](Q32 a, Q32) { return op_asin(a); });
+  measure("wrap_pi", overhead, [](Q32 a, Q32) { return op_wrap_pi(a); });
+  measure("fma", overhead, [](Q32 a, Q32 b) { return op_fma(a, b); });
   Line().text("done 1").emit();
   fc::target::semihosting_exit(true);
 }
