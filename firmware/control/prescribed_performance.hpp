@@ -23,13 +23,16 @@ struct PerformanceEnvelopeAxis {
   T rho_inf_m;
   T decay_rate_1_s;  ///< h of Eq. (21).
 
-  T rho_m(T t_s) const { return (rho_0_m - rho_inf_m) * math::exp(-decay_rate_1_s * t_s) + rho_inf_m; }
-  T rho_dot_m_s(T t_s) const {
-    return -decay_rate_1_s * (rho_0_m - rho_inf_m) * math::exp(-decay_rate_1_s * t_s);
-  }
-  T rho_ddot_m_s2(T t_s) const {
-    return decay_rate_1_s * decay_rate_1_s * (rho_0_m - rho_inf_m) * math::exp(-decay_rate_1_s * t_s);
-  }
+  /// exp(-h t): the one transcendental of Eq. (21); rho and its derivatives share it.
+  T decay(T t_s) const { return math::exp(-decay_rate_1_s * t_s); }
+  // The *_from_decay forms are the same expressions with exp(-h t) passed in: the same
+  // operations in the same order, so float and double give the same bits either way.
+  T rho_from_decay_m(T decay) const { return (rho_0_m - rho_inf_m) * decay + rho_inf_m; }
+  T rho_dot_from_decay_m_s(T decay) const { return -decay_rate_1_s * (rho_0_m - rho_inf_m) * decay; }
+  T rho_ddot_from_decay_m_s2(T decay) const { return decay_rate_1_s * decay_rate_1_s * (rho_0_m - rho_inf_m) * decay; }
+  T rho_m(T t_s) const { return rho_from_decay_m(decay(t_s)); }
+  T rho_dot_m_s(T t_s) const { return rho_dot_from_decay_m_s(decay(t_s)); }
+  T rho_ddot_m_s2(T t_s) const { return rho_ddot_from_decay_m_s2(decay(t_s)); }
   bool valid() const { return rho_0_m > rho_inf_m && rho_inf_m > T(0) && decay_rate_1_s > T(0); }
 };
 
@@ -56,9 +59,10 @@ template <typename T>
 PrescribedPerformanceState<T> prescribed_performance_transform(const PerformanceEnvelopeAxis<T>& env, T t_s,
                                                                T e_m, T e_dot_m_s) {
   PrescribedPerformanceState<T> s{};
-  s.rho_m = env.rho_m(t_s);
-  s.v = env.rho_dot_m_s(t_s) / s.rho_m;
-  s.v_dot = env.rho_ddot_m_s2(t_s) / s.rho_m - s.v * s.v;
+  const T decay = env.decay(t_s);  // one exp for rho, rho_dot and rho_ddot (was three)
+  s.rho_m = env.rho_from_decay_m(decay);
+  s.v = env.rho_dot_from_decay_m_s(decay) / s.rho_m;
+  s.v_dot = env.rho_ddot_from_decay_m_s2(decay) / s.rho_m - s.v * s.v;
   const T lambda_raw = e_m / s.rho_m;
   s.clamped = !(math::abs(lambda_raw) < kLambdaMax<T>);  // also true for NaN
   s.lambda = s.clamped ? (lambda_raw < T(0) ? -kLambdaMax<T> : kLambdaMax<T>) : lambda_raw;

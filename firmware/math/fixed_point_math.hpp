@@ -124,13 +124,19 @@ struct SinCosQ62 {
 
 /// sin and cos of theta in [0, pi/4] (Q1.62): Taylor to theta^15 and theta^16, Horner in
 /// theta^2; truncation below 5e-17.
-constexpr SinCosQ62 sincos_octant(std::int64_t theta_q62) {
-  const std::int64_t z = mul_shift(theta_q62, theta_q62, 62);
+constexpr std::int64_t sin_octant(std::int64_t theta_q62, std::int64_t z) {
   std::int64_t s = inv_fact(15);
   for (int k = 6; k >= 0; --k) s = inv_fact(2 * k + 1) - mul_shift(z, s, 62);
+  return mul_shift(theta_q62, s, 62);
+}
+constexpr std::int64_t cos_octant(std::int64_t z) {
   std::int64_t c = inv_fact(16);
   for (int k = 7; k >= 0; --k) c = inv_fact(2 * k) - mul_shift(z, c, 62);
-  return SinCosQ62{mul_shift(theta_q62, s, 62), c};
+  return c;
+}
+constexpr SinCosQ62 sincos_octant(std::int64_t theta_q62) {
+  const std::int64_t z = mul_shift(theta_q62, theta_q62, 62);
+  return SinCosQ62{sin_octant(theta_q62, z), cos_octant(z)};
 }
 
 /// sin and cos (Q1.62) of the angle whose phase is p turns (Q0.64).
@@ -150,6 +156,26 @@ constexpr SinCosQ62 sincos_phase(std::uint64_t p) {
     case 2: return SinCosQ62{-s, -c};
     default: return SinCosQ62{-c, s};
   }
+}
+
+/// sin (cosine = false) or cos (Q1.62) of the angle whose phase is p turns: the values
+/// sincos_phase gives, evaluating only the one polynomial the result needs (sin and cos
+/// are called separately by the laws; the other half of the work was thrown away).
+constexpr std::int64_t sin_or_cos_phase(std::uint64_t p, bool cosine) {
+  constexpr std::uint64_t kQuarter = std::uint64_t{1} << 62;
+  constexpr std::uint64_t kEighth = std::uint64_t{1} << 61;
+  // cos x = sin(x + pi/2): the next quadrant, the same fraction.
+  const std::uint64_t quadrant = ((p >> 62) + (cosine ? 1U : 0U)) & 3U;
+  const std::uint64_t f = p & (kQuarter - 1U);
+  const bool mirrored = f > kEighth;
+  const auto g = static_cast<std::int64_t>(mirrored ? kQuarter - f : f);
+  const std::int64_t theta = mul_shift(g, kPiQ61, 62);
+  // sin in quadrant q of the angle t within it: sin t, cos t, -sin t, -cos t; mirrored
+  // (t = pi/2 - theta) swaps sin and cos of theta.
+  const bool octant_cos = ((quadrant & 1U) != 0U) != mirrored;
+  const std::int64_t z = mul_shift(theta, theta, 62);
+  const std::int64_t v = octant_cos ? cos_octant(z) : sin_octant(theta, z);
+  return quadrant >= 2U ? -v : v;
 }
 
 // CORDIC angles atan(2^-i), Q2.61, i = 0..39 (mpmath; checked against atanl in the test).
@@ -305,10 +331,10 @@ constexpr Q32 fma(Q32 x, Q32 y, Q32 z) {
 
 // --- Trigonometry -------------------------------------------------------------------
 constexpr Q32 sin(Q32 x) {
-  return fixed_math_detail::round_to_q32(fixed_math_detail::sincos_phase(fixed_math_detail::phase_turns_q64(x)).sin, 30);
+  return fixed_math_detail::round_to_q32(fixed_math_detail::sin_or_cos_phase(fixed_math_detail::phase_turns_q64(x), false), 30);
 }
 constexpr Q32 cos(Q32 x) {
-  return fixed_math_detail::round_to_q32(fixed_math_detail::sincos_phase(fixed_math_detail::phase_turns_q64(x)).cos, 30);
+  return fixed_math_detail::round_to_q32(fixed_math_detail::sin_or_cos_phase(fixed_math_detail::phase_turns_q64(x), true), 30);
 }
 /// sin / cos; beyond the range (next to a pole) it saturates and counts.
 constexpr Q32 tan(Q32 x) {
@@ -329,7 +355,7 @@ constexpr Q32 asin(Q32 x) {
   const wide::U128 radicand = wide::mul_u64(Q32::kOneRaw - r, Q32::kOneRaw + r);
   // Taken to 2^-48 (radicand 2^32, root < 2^49), so near |x| = 1, where w is small and
   // asin's sensitivity to it is 1, its rounding adds 2^-49 instead of half an LSB.
-  const wide::SqrtResult s = wide::isqrt_u128(wide::shift_left(radicand, 32), 49);
+  const wide::SqrtResult s = wide::isqrt_u128(wide::shift_left(radicand, 32));
   const std::uint64_t w_q48 = s.remainder > s.root ? s.root + 1U : s.root;
   return d::round_to_q32(d::atan2_q61(x.raw() * (std::int64_t{1} << 16), static_cast<std::int64_t>(w_q48)), 29);
 }
@@ -346,7 +372,7 @@ constexpr Q32 wrap_pi(Q32 angle_rad) {
 constexpr Q32 sqrt(Q32 x) {
   if (x.is_negative()) return Q32::from_magnitude(Q32::kMaxMagnitude + 1U, false);
   const std::uint64_t r = x.magnitude();
-  const wide::SqrtResult s = wide::isqrt_u128(wide::U128{r >> 32, r << 32}, 48);
+  const wide::SqrtResult s = wide::isqrt_u128(wide::U128{r >> 32, r << 32});
   return Q32::from_magnitude(s.remainder > s.root ? s.root + 1U : s.root, false);
 }
 constexpr Q32 cbrt(Q32 x) {

@@ -13,6 +13,8 @@
 // with the M3's 32-bit UDIV.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cstdint>
 
 namespace fc::math::wide {
@@ -79,19 +81,10 @@ constexpr U128 round_shift_right(U128 a, int s) {
   return shift_right(add(a, shift_left(U128{0, 1}, s - 1)), s);
 }
 
-/// Index of the highest set bit (0..63); x must be nonzero. A loop-free binary search,
-/// so the count is the same for every input (the CLZ instruction would do on the target;
-/// this form keeps the code portable and constexpr).
-constexpr int highest_bit(std::uint64_t x) {
-  int n = 0;
-  if (x >= (1ULL << 32)) { n += 32; x >>= 32; }
-  if (x >= (1ULL << 16)) { n += 16; x >>= 16; }
-  if (x >= (1ULL << 8)) { n += 8; x >>= 8; }
-  if (x >= (1ULL << 4)) { n += 4; x >>= 4; }
-  if (x >= (1ULL << 2)) { n += 2; x >>= 2; }
-  if (x >= (1ULL << 1)) { n += 1; }
-  return n;
-}
+/// Index of the highest set bit (0..63); x must be nonzero. std::countl_zero compiles to
+/// the M3's CLZ (one instruction per 32-bit half; the former binary search of six 64-bit
+/// compares cost about 25 instructions) and is exact, hence the same on every machine.
+constexpr int highest_bit(std::uint64_t x) { return 63 - std::countl_zero(x); }
 
 struct DivResult {
   std::uint64_t quotient = 0;
@@ -185,27 +178,65 @@ struct SqrtResult {
   std::uint64_t remainder = 0;
 };
 
-/// floor(sqrt(n)) and n - root^2 for a 128-bit n whose root is below 2^61, digit by
-/// digit (two input bits per step, `pairs` steps from bit 2 pairs - 1 down; bits above
-/// are ignored). Exact. The input is consumed from the top by shifts of 2, which costs a
-/// few instructions per step on a 32-bit core (a variable 128-bit shift per step cost
-/// about 37 on the Cortex-M3).
-constexpr SqrtResult isqrt_u128(U128 n, int pairs) {
-  U128 x = shift_left(n, 128 - 2 * pairs);  // the first pair now in bits 127..126
-  std::uint64_t root = 0;
-  std::uint64_t rem = 0;
-  for (int i = 0; i < pairs; ++i) {
-    const std::uint64_t two_bits = x.hi >> 62;
-    x = U128{(x.hi << 2) | (x.lo >> 62), x.lo << 2};
-    rem = (rem << 2) | two_bits;  // rem <= 2 root < 2^61 before the shift: no loss
-    const std::uint64_t trial = (root << 2) | 1U;
-    root <<= 1;
-    if (rem >= trial) {
-      rem -= trial;
-      root |= 1U;
+/// ceil(sqrt(n)) for n < 2^63, by bisection: for the seed table below (evaluated at compile time).
+constexpr std::uint64_t ceil_sqrt_u64(std::uint64_t n) {
+  std::uint64_t lo = 0;
+  std::uint64_t hi = 1ULL << 32;  // hi^2 >= n for every n < 2^64
+  while (lo < hi) {
+    const std::uint64_t mid = lo + (hi - lo) / 2U;
+    if (mid * mid >= n) {
+      hi = mid;
+    } else {
+      lo = mid + 1U;
     }
   }
-  return SqrtResult{root, rem};
+  return lo;
+}
+
+/// Seeds of the 32-bit stage: kSqrtSeed[i - 16] = ceil(sqrt((i + 1) 2^26)) >= sqrt(t) for
+/// every t in [i 2^26, (i + 1) 2^26), i = 16..63 (t in [2^30, 2^32)); relative error below
+/// sqrt(17/16) - 1 = 3.1 %.
+inline constexpr std::array<std::uint32_t, 48> kSqrtSeed = [] {
+  std::array<std::uint32_t, 48> t{};
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<std::uint32_t>(ceil_sqrt_u64((std::uint64_t{i} + 17U) << 26));
+  return t;
+}();
+
+/// floor(sqrt(n)) and n - root^2 for n < 2^98 (root < 2^49). Exact, by Newton's iteration
+/// on integers from above, x <- floor((x + floor(n / x)) / 2), which never goes below
+/// floor(sqrt(n)) (AM-GM with floors):
+/// 1. t = the top 31-32 bits of n at an even shift e (t in [2^30, 2^32)); two steps with the
+///    M3's 32-bit UDIV from a 48-entry seed give v <= floor(sqrt(t)) + 1 (3.1 % -> 5e-4 -> 1e-7).
+/// 2. x0 = (v + 1) 2^(e/2) >= sqrt(n), relative error <= 2^-14; two steps with the 128 / 64
+///    division (divide_u128) take it to 2^-29, then below 2^-58: x <= floor(sqrt(n)) + 1.
+/// 3. One exact check of x^2 against n (mul_u64) removes that last unit.
+/// Fixed step counts. Replaces a 48-step digit-by-digit root (1 090 instructions on the M3
+/// for Q31.32's sqrt) with the same results.
+constexpr SqrtResult isqrt_u128(U128 n) {
+  if (n.hi == 0U && n.lo < (std::uint64_t{1} << 32)) {  // small n: the 32-bit stage is exact
+    const auto t = static_cast<std::uint32_t>(n.lo);
+    if (t == 0U) return SqrtResult{0, 0};
+    // 2^ceil(bits/2) > sqrt(t), at most twice it: 5 steps (1 -> 0.25 -> 0.03 -> 3e-4 -> 5e-8)
+    // end at floor(sqrt(t)) or one above.
+    std::uint32_t v = std::uint32_t{1} << ((std::bit_width(t) + 1) / 2);
+    for (int i = 0; i < 5; ++i) v = (v + t / v) >> 1;
+    if (std::uint64_t{v} * v > t) --v;
+    return SqrtResult{v, t - std::uint64_t{v} * v};
+  }
+  const int bits = n.hi != 0U ? 128 - std::countl_zero(n.hi) : 64 - std::countl_zero(n.lo);  // >= 33
+  const int e = (bits - 31) & ~1;  // even, so t = n >> e has 31 or 32 bits
+  const auto t = static_cast<std::uint32_t>(shift_right(n, e).lo);
+  std::uint32_t v = kSqrtSeed[(t >> 26) - 16U];
+  v = (v + t / v) >> 1;
+  v = (v + t / v) >> 1;
+  std::uint64_t x = std::uint64_t{v + 1U} << (e / 2);
+  for (int i = 0; i < 2; ++i) {
+    // n < x^2 and x < 2^51, so n.hi < x and the quotient fits 64 bits.
+    const DivResult d = divide_u128(n, x);
+    x = (x + d.quotient) >> 1;
+  }
+  if (less(n, mul_u64(x, x))) --x;
+  return SqrtResult{x, sub(n, mul_u64(x, x)).lo};
 }
 
 }  // namespace fc::math::wide

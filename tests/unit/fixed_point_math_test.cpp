@@ -23,6 +23,7 @@ namespace fc::math {
 namespace {
 
 __extension__ typedef __int128 I128;  // the host-only exact reference (GCC, Clang)
+__extension__ typedef unsigned __int128 U128Exact;
 
 constexpr long double kLsb = 1.0L / 4294967296.0L;  // 2^-32
 constexpr std::int64_t kOne = std::int64_t{1} << 32;
@@ -136,6 +137,18 @@ TEST_F(FixedMath, SinCosWithinOneLsbEverywhere) {
   EXPECT_EQ(fixed_overflow_count(), 0U);
 }
 
+// sin and cos evaluate one octant polynomial each (sin_or_cos_phase); tan still takes both
+// from sincos_phase. Both paths must give the same values in every quadrant and octant.
+TEST_F(FixedMath, SinAndCosEqualTheJointSinCosEvaluation) {
+  const auto xs = samples(-32 * kOne, 32 * kOne, 200000, quarter_turn_edges(), 200, 200000, 13);
+  for (std::int64_t r : xs) {
+    const std::uint64_t p = fixed_math_detail::phase_turns_q64(raw(r));
+    const fixed_math_detail::SinCosQ62 both = fixed_math_detail::sincos_phase(p);
+    ASSERT_EQ(fixed_math_detail::sin_or_cos_phase(p, false), both.sin) << r;
+    ASSERT_EQ(fixed_math_detail::sin_or_cos_phase(p, true), both.cos) << r;
+  }
+}
+
 // Near a pole tan's condition number is tan^2: the reduction's 2^-64-turn phase error
 // and the polynomials' 1e-17 become an error growing as tan^2, bounded by 2^-56 tan^2.
 long double tan_bound_lsb(long double x) {
@@ -233,6 +246,32 @@ TEST_F(FixedMath, SqrtIsCorrectlyRounded) {
   EXPECT_EQ(sqrt(-Q32::lsb()), Q32::max_value());
   EXPECT_EQ(fixed_overflow_count(), 1U);
   EXPECT_EQ(signed_pow_half(Q32(-9)), Q32(-3));
+}
+
+// The integer square root under sqrt and asin (Newton from above, wide_integer.hpp) is
+// exact: floor and remainder against __int128 over the whole input range n < 2^98, dense
+// at the bottom, random at every bit length, and at the squares and their neighbours.
+TEST_F(FixedMath, IntegerSquareRootIsExact) {
+  using U = U128Exact;
+  auto check = [](U n) {
+    const wide::SqrtResult s = wide::isqrt_u128(wide::U128{static_cast<std::uint64_t>(n >> 64), static_cast<std::uint64_t>(n)});
+    const U root = s.root;
+    ASSERT_LE(root * root, n);
+    ASSERT_GT((root + 1) * (root + 1), n);
+    ASSERT_EQ(static_cast<U>(s.remainder), n - root * root);
+  };
+  for (std::uint64_t n = 0; n < 200000U / kThinning; ++n) check(n);
+  std::mt19937_64 rng(31);
+  for (int i = 0; i < 2000000 / kThinning; ++i) {
+    const U v = ((static_cast<U>(rng()) << 64) | rng()) >> (127 - rng() % 98U);
+    check(v);
+    check(v + 1);
+  }
+  for (std::uint64_t k = 1; k < (std::uint64_t{1} << 49); k = k * 3 / 2 + 1) {
+    const U q = static_cast<U>(k) * k;
+    for (const U n : {q - 1, q, q + 1, q + 2 * k, q + 2 * k + 1}) check(n);
+  }
+  check((static_cast<U>(1) << 98) - 1);
 }
 
 TEST_F(FixedMath, CubeRootAndTwoThirdsPowerWithinOneLsb) {
