@@ -110,6 +110,22 @@ inline constexpr std::array<std::int64_t, 11> kInvOddQ62 = inv_odd_table<11>(); 
 inline constexpr std::int64_t kInvThreeQ62 = inv_q62(3);
 constexpr std::int64_t inv_fact(int n) { return kInvFactorialQ62[static_cast<std::size_t>(n)]; }
 
+constexpr std::int64_t kLn2Over32Q62 = (kLn2Q62 + 16) >> 5;  // round(ln 2 2^57)
+/// e^r (Q1.62) for |r| <= ln 2 / 2 by Taylor to r^15 (truncation below 1e-17): only for the
+/// compile-time table below (the run-time exp reduces further and needs fewer terms).
+constexpr std::int64_t exp_taylor15_q62(std::int64_t r) {
+  std::int64_t e = inv_fact(15);
+  for (int n = 14; n >= 0; --n) e = inv_fact(n) + mul_shift(r, e, 62);
+  return e;
+}
+/// e^(j C) for j = -16..16 (Q1.62, index j + 16), C = kLn2Over32Q62 ~ ln 2 / 32: 2^(j/32)
+/// up to C's rounding, which cancels, as exp reduces by the same C.
+inline constexpr std::array<std::int64_t, 33> kExp2ThirtySecondsQ62 = [] {
+  std::array<std::int64_t, 33> t{};
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = exp_taylor15_q62((static_cast<std::int64_t>(i) - 16) * kLn2Over32Q62);
+  return t;
+}();
+
 /// Phase of x in turns, Q0.64: frac(x / (2 pi)) 2^64, wrapping for negative x.
 constexpr std::uint64_t phase_turns_q64(Q32 x) {
   const std::uint64_t u = x.magnitude();
@@ -178,19 +194,11 @@ constexpr std::int64_t sin_or_cos_phase(std::uint64_t p, bool cosine) {
   return quadrant >= 2U ? -v : v;
 }
 
-// CORDIC angles atan(2^-i), Q2.61, i = 0..39 (mpmath; checked against atanl in the test).
-inline constexpr int kCordicIterations = 40;
+// CORDIC angles atan(2^-i), Q2.61, i = 0..7 (mpmath; checked against atanl in the test).
+inline constexpr int kCordicIterations = 8;
 inline constexpr std::array<std::int64_t, kCordicIterations> kAtanPow2Q61 = {
     1811004864519280711, 1069098597953152948, 564882337777596249, 286743094836456889,
-    143927976672616092,  72034151524184357,   36025865417378411,  18014032019027246,
-    9007153442175927,    4503593900760542,    2251799097857775,   1125899817364151,
-    562949942236502,     281474975312555,     140737488180565,    70368744155819,
-    35184372086101,      17592186044075,      8796093022165,      4398046511099,
-    2199023255551,       1099511627776,       549755813888,       274877906944,
-    137438953472,        68719476736,         34359738368,        17179869184,
-    8589934592,          4294967296,          2147483648,         1073741824,
-    536870912,           268435456,           134217728,          67108864,
-    33554432,            16777216,            8388608,            4194304};
+    143927976672616092,  72034151524184357,   36025865417378411,  18014032019027246};
 
 /// atan2 of raw operands (any common scale), Q2.61. (0, 0) gives 0.
 constexpr std::int64_t atan2_q61(std::int64_t y, std::int64_t x) {
@@ -212,6 +220,8 @@ constexpr std::int64_t atan2_q61(std::int64_t y, std::int64_t x) {
     x = asr(x, top - 60);
     y = asr(y, top - 60);
   }
+  // 8 CORDIC steps leave a residual angle of at most atan(2^-7): (x, y) is now the gain
+  // times the input rotated by -z, so y / x = tan(residual), |y / x| < 2^-7.
   std::int64_t z = 0;
   for (int i = 0; i < kCordicIterations; ++i) {
     const std::int64_t dx = asr(y, i);
@@ -226,23 +236,57 @@ constexpr std::int64_t atan2_q61(std::int64_t y, std::int64_t x) {
       z -= kAtanPow2Q61[static_cast<std::size_t>(i)];
     }
   }
-  return offset + z;
+  // The residual by its series: atan u = u (1 - u^2/3 + u^4/5 - u^6/7), truncation below
+  // u^9/9 < 2^-66. x > 0 here (it only grew from the normalised max >= 2^59).
+  const std::int64_t u = with_sign(div_shift(mag(y), 62, mag(x)), y < 0);  // Q1.62
+  const std::int64_t u2 = mul_shift(u, u, 62);
+  std::int64_t series = kInvOddQ62[3];
+  for (int k = 2; k >= 0; --k) series = kInvOddQ62[static_cast<std::size_t>(k)] - mul_shift(u2, series, 62);
+  return offset + z + mul_shift(u, series, 63);  // Q1.62 -> Q2.61
 }
 
-// Seeds m^-1/3 at m = k + 1/2 for m in [k, k + 1), k = 1..7 (Q1.62; error <= 13 %).
-inline constexpr std::array<std::int64_t, 7> kInvCbrtSeedQ62 = {
+// Coarse seeds m^-1/3 at m = k + 1/2 for m in [k, k + 1), k = 1..7 (Q1.62; error <= 13 %):
+// only for computing the run-time table below at compile time.
+inline constexpr std::array<std::int64_t, 7> kInvCbrtCoarseSeedQ62 = {
     4028678815195689275, 3397919310745193484, 3037412083848021027, 2793329877253488282,
     2612595461065998488, 2471090279263798031, 2355985663438917678};
 
-/// m^-1/3 (Q1.62) for m in [1, 8) (Q3.60): z <- z + z (1 - m z^3) / 3, five times;
-/// the relative error squares (times 2) each step: 0.13, 0.03, 2e-3, 6e-6, 7e-11, 1e-20.
-constexpr std::int64_t inv_cbrt_q62(std::int64_t m_q60) {
-  std::int64_t z = kInvCbrtSeedQ62[static_cast<std::size_t>((m_q60 >> 60) - 1)];
-  for (int i = 0; i < 5; ++i) {
-    const std::int64_t z3 = mul_shift(mul_shift(z, z, 62), z, 62);
-    const std::int64_t residual = kOneQ62 - mul_shift(m_q60, z3, 60);
-    z += mul_shift(mul_shift(z, residual, 62), kInvThreeQ62, 62);
+/// One Newton step for m^-1/3: z <- z + z (1 - m z^3) / 3 (no division); the relative
+/// error e becomes -2 e^2 (to first order).
+constexpr std::int64_t inv_cbrt_step(std::int64_t m_q60, std::int64_t z) {
+  const std::int64_t z3 = mul_shift(mul_shift(z, z, 62), z, 62);
+  const std::int64_t residual = kOneQ62 - mul_shift(m_q60, z3, 60);
+  return z + mul_shift(mul_shift(z, residual, 62), kInvThreeQ62, 62);
+}
+
+/// The run-time seed, a tangent line per eighth of [1, 8): at the centre c of
+/// [1 + i/8, 1 + (i + 1)/8), z0 = f(c) - g(c) (m - c) with f = m^-1/3 and g = -f' = f / (3 c).
+/// Its error is below max f'' (1/16)^2 / 2 = 8.7e-4 of f (f'' <= 4/9 on [1, 8)).
+/// f(c) by 6 steps from the coarse seed (0.13 -> 1e-20), at compile time.
+struct InvCbrtTangent {
+  std::int64_t f_q62;
+  std::int64_t g_q62;
+};
+inline constexpr std::array<InvCbrtTangent, 56> kInvCbrtTangentQ62 = [] {
+  std::array<InvCbrtTangent, 56> t{};
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const std::int64_t c_q60 = (std::int64_t{1} << 60) + ((2 * static_cast<std::int64_t>(i) + 1) << 56);
+    std::int64_t f = kInvCbrtCoarseSeedQ62[static_cast<std::size_t>((c_q60 >> 60) - 1)];
+    for (int n = 0; n < 6; ++n) f = inv_cbrt_step(c_q60, f);
+    const auto f_over_c = static_cast<std::int64_t>(div_shift(mag(f), 60, static_cast<std::uint64_t>(c_q60)));
+    t[i] = InvCbrtTangent{f, mul_shift(f_over_c, kInvThreeQ62, 62)};  // g = f / (3 c), Q1.62
   }
+  return t;
+}();
+
+/// m^-1/3 (Q1.62) for m in [1, 8) (Q3.60): the tangent seed, then 3 Newton steps:
+/// relative error 8.7e-4 -> 1.5e-6 -> 4.6e-12 -> 4e-23 (was a 7-entry seed and 5 steps).
+constexpr std::int64_t inv_cbrt_q62(std::int64_t m_q60) {
+  const auto i = static_cast<std::size_t>((m_q60 >> 57) - 8);  // eighths above 1
+  const InvCbrtTangent& t = kInvCbrtTangentQ62[i];
+  const std::int64_t c_q60 = (std::int64_t{1} << 60) + ((2 * static_cast<std::int64_t>(i) + 1) << 56);
+  std::int64_t z = t.f_q62 - mul_shift(t.g_q62, m_q60 - c_q60, 60);
+  for (int n = 0; n < 3; ++n) z = inv_cbrt_step(m_q60, z);
   return z;
 }
 
@@ -411,7 +455,13 @@ constexpr Q32 atanh(Q32 x) {
   namespace d = fixed_math_detail;
   const std::uint64_t r = x.magnitude();
   if (r >= Q32::kOneRaw) return Q32::from_magnitude(Q32::kMaxMagnitude + 1U, x.is_negative());
-  const std::int64_t two_atanh_abs = d::ln_q56(Q32::kOneRaw + r) - d::ln_q56(Q32::kOneRaw - r);
+  // ln((2^32 + r) / (2^32 - r)) from one quotient q 2^s in [2^60, 2^62) (the bit lengths
+  // of the two integers fix s to within one) and one logarithm: ln(q 2^s) - s ln 2.
+  // Relative rounding of q: 2^-61; s ln 2 to 31 2^-56. (Was two logarithms, one of each.)
+  const std::uint64_t num = Q32::kOneRaw + r;
+  const std::uint64_t den = Q32::kOneRaw - r;  // >= 1
+  const int s = 61 - (wide::highest_bit(num) - wide::highest_bit(den));  // 28..62
+  const std::int64_t two_atanh_abs = d::ln_q56(d::div_shift(num, s, den)) - std::int64_t{s} * d::kLn2Q56;
   const std::int64_t two_atanh = x.is_negative() ? -two_atanh_abs : two_atanh_abs;
   return d::round_to_q32(two_atanh, 25);
 }
@@ -425,8 +475,13 @@ constexpr Q32 exp(Q32 x) {
   const std::int64_t k = d::mul_shift(x.raw(), d::kInvLn2Q62, 94);  // round(x / ln 2)
   const std::int64_t r_q58 = x.raw() * (std::int64_t{1} << 26) - k * d::kLn2HiQ58;  // exact
   const std::int64_t r = r_q58 * 16 - d::mul_shift(k, d::kLn2LoQ70, 8);  // Q1.62, |r| <= ln2 / 2 + 2^-62
-  std::int64_t e = d::inv_fact(15);
-  for (int n = 14; n >= 0; --n) e = d::inv_fact(n) + d::mul_shift(r, e, 62);
+  // Second reduction by a table: r = j ln2/32 + r2, |j| <= 16, |r2| <= ln2/64 + 2^-58,
+  // e^r = 2^(j/32) e^r2 with e^r2 by Taylor to r2^7 (truncation r2^8/8! < 2^-67).
+  const std::int64_t j = d::mul_shift(r, d::kInvLn2Q62, 119);  // round(32 r / ln 2)
+  const std::int64_t r2 = r - j * d::kLn2Over32Q62;
+  std::int64_t e2 = d::inv_fact(7);
+  for (int n = 6; n >= 0; --n) e2 = d::inv_fact(n) + d::mul_shift(r2, e2, 62);
+  const std::int64_t e = d::mul_shift(d::kExp2ThirtySecondsQ62[static_cast<std::size_t>(j + 16)], e2, 62);  // < 1.43 2^62
   const int shift = 30 - static_cast<int>(k);  // result 2^32 = e^r 2^62 2^(k - 30)
   if (shift <= 0) {
     const wide::U128 big = wide::shift_left(wide::U128{0, static_cast<std::uint64_t>(e)}, -shift);
