@@ -129,8 +129,18 @@ class Fixed {
 
   /// round(a b 2^-F), ties away from zero, saturating.
   friend constexpr Fixed operator*(Fixed a, Fixed b) {
-    const wide::U128 p = wide::mul_u64(a.magnitude(), b.magnitude());
-    return from_wide(wide::round_shift_right(p, FractionBits), a.is_negative() != b.is_negative());
+    const std::uint64_t am = a.magnitude();
+    const std::uint64_t bm = b.magnitude();
+    const bool negative = a.is_negative() != b.is_negative();
+    // Both magnitudes below 2^32 raw (below 1.0 in Q31.32: errors, angles, most
+    // coefficients): the product is one 32 x 32 -> 64 multiply (one UMULL), not four, and
+    // the same value as the general path.
+    if (((am | bm) >> 32) == 0U) {
+      const std::uint64_t p = am * bm;
+      return from_magnitude((p >> FractionBits) + ((p >> (FractionBits - 1)) & 1U), negative);
+    }
+    const wide::U128 p = wide::mul_u64(am, bm);
+    return from_wide(wide::round_shift_right(p, FractionBits), negative);
   }
 
   /// round(a 2^F / b), ties away from zero, saturating; x / 0 = +-max (0 / 0 = 0), counted.

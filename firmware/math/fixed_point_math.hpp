@@ -40,9 +40,12 @@ constexpr std::int64_t with_sign(std::uint64_t m, bool negative) {
   const auto s = static_cast<std::int64_t>(m);
   return negative ? -s : s;
 }
-/// round(a b / 2^s), ties away from zero, for internal operands whose result fits int64.
-constexpr std::int64_t mul_shift(std::int64_t a, std::int64_t b, int s) {
-  const U128 p = wide::round_shift_right(wide::mul_u64(mag(a), mag(b)), s);
+/// round(a b / 2^S), ties away from zero, for internal operands whose result fits int64.
+/// S is a template argument: every shift of the 128-bit product is then a constant one
+/// (a variable 128-bit shift costs about 20 instructions more on the M3).
+template <int S>
+constexpr std::int64_t mul_shift(std::int64_t a, std::int64_t b) {
+  const U128 p = wide::round_shift_right(wide::mul_u64(mag(a), mag(b)), S);
   return with_sign(p.lo, (a < 0) != (b < 0));
 }
 /// Arithmetic shift right through unsigned operations (floor(v / 2^s)), 0 <= s < 64.
@@ -115,7 +118,7 @@ constexpr std::int64_t kLn2Over32Q62 = (kLn2Q62 + 16) >> 5;  // round(ln 2 2^57)
 /// compile-time table below (the run-time exp reduces further and needs fewer terms).
 constexpr std::int64_t exp_taylor15_q62(std::int64_t r) {
   std::int64_t e = inv_fact(15);
-  for (int n = 14; n >= 0; --n) e = inv_fact(n) + mul_shift(r, e, 62);
+  for (int n = 14; n >= 0; --n) e = inv_fact(n) + mul_shift<62>(r, e);
   return e;
 }
 /// e^(j C) for j = -16..16 (Q1.62, index j + 16), C = kLn2Over32Q62 ~ ln 2 / 32: 2^(j/32)
@@ -142,16 +145,16 @@ struct SinCosQ62 {
 /// theta^2; truncation below 5e-17.
 constexpr std::int64_t sin_octant(std::int64_t theta_q62, std::int64_t z) {
   std::int64_t s = inv_fact(15);
-  for (int k = 6; k >= 0; --k) s = inv_fact(2 * k + 1) - mul_shift(z, s, 62);
-  return mul_shift(theta_q62, s, 62);
+  for (int k = 6; k >= 0; --k) s = inv_fact(2 * k + 1) - mul_shift<62>(z, s);
+  return mul_shift<62>(theta_q62, s);
 }
 constexpr std::int64_t cos_octant(std::int64_t z) {
   std::int64_t c = inv_fact(16);
-  for (int k = 7; k >= 0; --k) c = inv_fact(2 * k) - mul_shift(z, c, 62);
+  for (int k = 7; k >= 0; --k) c = inv_fact(2 * k) - mul_shift<62>(z, c);
   return c;
 }
 constexpr SinCosQ62 sincos_octant(std::int64_t theta_q62) {
-  const std::int64_t z = mul_shift(theta_q62, theta_q62, 62);
+  const std::int64_t z = mul_shift<62>(theta_q62, theta_q62);
   return SinCosQ62{sin_octant(theta_q62, z), cos_octant(z)};
 }
 
@@ -163,7 +166,7 @@ constexpr SinCosQ62 sincos_phase(std::uint64_t p) {
   const std::uint64_t f = p & (kQuarter - 1U);  // fraction of the quarter turn, Q0.62
   const bool mirrored = f > kEighth;            // sin(pi/2 - t) = cos t
   const auto g = static_cast<std::int64_t>(mirrored ? kQuarter - f : f);
-  const SinCosQ62 o = sincos_octant(mul_shift(g, kPiQ61, 62));
+  const SinCosQ62 o = sincos_octant(mul_shift<62>(g, kPiQ61));
   const std::int64_t s = mirrored ? o.cos : o.sin;
   const std::int64_t c = mirrored ? o.sin : o.cos;
   switch (quadrant) {
@@ -185,11 +188,11 @@ constexpr std::int64_t sin_or_cos_phase(std::uint64_t p, bool cosine) {
   const std::uint64_t f = p & (kQuarter - 1U);
   const bool mirrored = f > kEighth;
   const auto g = static_cast<std::int64_t>(mirrored ? kQuarter - f : f);
-  const std::int64_t theta = mul_shift(g, kPiQ61, 62);
+  const std::int64_t theta = mul_shift<62>(g, kPiQ61);
   // sin in quadrant q of the angle t within it: sin t, cos t, -sin t, -cos t; mirrored
   // (t = pi/2 - theta) swaps sin and cos of theta.
   const bool octant_cos = ((quadrant & 1U) != 0U) != mirrored;
-  const std::int64_t z = mul_shift(theta, theta, 62);
+  const std::int64_t z = mul_shift<62>(theta, theta);
   const std::int64_t v = octant_cos ? cos_octant(z) : sin_octant(theta, z);
   return quadrant >= 2U ? -v : v;
 }
@@ -239,10 +242,10 @@ constexpr std::int64_t atan2_q61(std::int64_t y, std::int64_t x) {
   // The residual by its series: atan u = u (1 - u^2/3 + u^4/5 - u^6/7), truncation below
   // u^9/9 < 2^-66. x > 0 here (it only grew from the normalised max >= 2^59).
   const std::int64_t u = with_sign(div_shift(mag(y), 62, mag(x)), y < 0);  // Q1.62
-  const std::int64_t u2 = mul_shift(u, u, 62);
+  const std::int64_t u2 = mul_shift<62>(u, u);
   std::int64_t series = kInvOddQ62[3];
-  for (int k = 2; k >= 0; --k) series = kInvOddQ62[static_cast<std::size_t>(k)] - mul_shift(u2, series, 62);
-  return offset + z + mul_shift(u, series, 63);  // Q1.62 -> Q2.61
+  for (int k = 2; k >= 0; --k) series = kInvOddQ62[static_cast<std::size_t>(k)] - mul_shift<62>(u2, series);
+  return offset + z + mul_shift<63>(u, series);  // Q1.62 -> Q2.61
 }
 
 // Coarse seeds m^-1/3 at m = k + 1/2 for m in [k, k + 1), k = 1..7 (Q1.62; error <= 13 %):
@@ -254,9 +257,9 @@ inline constexpr std::array<std::int64_t, 7> kInvCbrtCoarseSeedQ62 = {
 /// One Newton step for m^-1/3: z <- z + z (1 - m z^3) / 3 (no division); the relative
 /// error e becomes -2 e^2 (to first order).
 constexpr std::int64_t inv_cbrt_step(std::int64_t m_q60, std::int64_t z) {
-  const std::int64_t z3 = mul_shift(mul_shift(z, z, 62), z, 62);
-  const std::int64_t residual = kOneQ62 - mul_shift(m_q60, z3, 60);
-  return z + mul_shift(mul_shift(z, residual, 62), kInvThreeQ62, 62);
+  const std::int64_t z3 = mul_shift<62>(mul_shift<62>(z, z), z);
+  const std::int64_t residual = kOneQ62 - mul_shift<60>(m_q60, z3);
+  return z + mul_shift<62>(mul_shift<62>(z, residual), kInvThreeQ62);
 }
 
 /// The run-time seed, a tangent line per eighth of [1, 8): at the centre c of
@@ -274,7 +277,7 @@ inline constexpr std::array<InvCbrtTangent, 56> kInvCbrtTangentQ62 = [] {
     std::int64_t f = kInvCbrtCoarseSeedQ62[static_cast<std::size_t>((c_q60 >> 60) - 1)];
     for (int n = 0; n < 6; ++n) f = inv_cbrt_step(c_q60, f);
     const auto f_over_c = static_cast<std::int64_t>(div_shift(mag(f), 60, static_cast<std::uint64_t>(c_q60)));
-    t[i] = InvCbrtTangent{f, mul_shift(f_over_c, kInvThreeQ62, 62)};  // g = f / (3 c), Q1.62
+    t[i] = InvCbrtTangent{f, mul_shift<62>(f_over_c, kInvThreeQ62)};  // g = f / (3 c), Q1.62
   }
   return t;
 }();
@@ -285,7 +288,7 @@ constexpr std::int64_t inv_cbrt_q62(std::int64_t m_q60) {
   const auto i = static_cast<std::size_t>((m_q60 >> 57) - 8);  // eighths above 1
   const InvCbrtTangent& t = kInvCbrtTangentQ62[i];
   const std::int64_t c_q60 = (std::int64_t{1} << 60) + ((2 * static_cast<std::int64_t>(i) + 1) << 56);
-  std::int64_t z = t.f_q62 - mul_shift(t.g_q62, m_q60 - c_q60, 60);
+  std::int64_t z = t.f_q62 - mul_shift<60>(t.g_q62, m_q60 - c_q60);
   for (int n = 0; n < 3; ++n) z = inv_cbrt_step(m_q60, z);
   return z;
 }
@@ -320,11 +323,11 @@ constexpr std::int64_t ln_q56(std::uint64_t n) {
   const std::int64_t num = m_signed - kOneQ62;
   const std::uint64_t den = m + static_cast<std::uint64_t>(kOneQ62);
   const std::int64_t s = with_sign(div_shift(mag(num), 62, den), num < 0);
-  const std::int64_t z = mul_shift(s, s, 62);
+  const std::int64_t z = mul_shift<62>(s, s);
   std::int64_t acc = kInvOddQ62[10];
-  for (int k = 9; k >= 0; --k) acc = kInvOddQ62[static_cast<std::size_t>(k)] + mul_shift(z, acc, 62);
-  const std::int64_t ln_m_q62 = mul_shift(2 * s, acc, 62);
-  return std::int64_t{b} * kLn2Q56 + mul_shift(ln_m_q62, 1, 6);
+  for (int k = 9; k >= 0; --k) acc = kInvOddQ62[static_cast<std::size_t>(k)] + mul_shift<62>(z, acc);
+  const std::int64_t ln_m_q62 = mul_shift<62>(2 * s, acc);
+  return std::int64_t{b} * kLn2Q56 + mul_shift<6>(ln_m_q62, 1);
 }
 
 }  // namespace fixed_math_detail
@@ -423,7 +426,7 @@ constexpr Q32 cbrt(Q32 x) {
   namespace d = fixed_math_detail;
   if (x.raw() == 0) return x;
   const d::CbrtParts c = d::cbrt_parts(x.magnitude());
-  const std::int64_t y_q61 = d::mul_shift(c.m_q60, d::mul_shift(c.z_q62, c.z_q62, 62), 61);  // m z^2 = m^1/3
+  const std::int64_t y_q61 = d::mul_shift<61>(c.m_q60, d::mul_shift<62>(c.z_q62, c.z_q62));  // m z^2 = m^1/3
   return d::round_to_q32(x.is_negative() ? -y_q61 : y_q61, 29 - c.k);
 }
 /// |x|^(2/3) sign(x) = m z 2^2k: one cube-root evaluation, no squaring of a rounded root.
@@ -431,7 +434,7 @@ constexpr Q32 signed_pow_two_thirds(Q32 x) {
   namespace d = fixed_math_detail;
   if (x.raw() == 0) return x;
   const d::CbrtParts c = d::cbrt_parts(x.magnitude());
-  const std::int64_t y_q60 = d::mul_shift(c.m_q60, c.z_q62, 62);  // m^2/3 in [1, 4)
+  const std::int64_t y_q60 = d::mul_shift<62>(c.m_q60, c.z_q62);  // m^2/3 in [1, 4)
   return d::round_to_q32(x.is_negative() ? -y_q60 : y_q60, 28 - 2 * c.k);
 }
 /// x^3 k as x (x (x k)): for x = dt = 1e-3 s, dt^3 alone would be 4 LSB (a 7 % error
@@ -472,16 +475,16 @@ constexpr Q32 exp(Q32 x) {
   constexpr std::int64_t kOverflowRaw = std::int64_t{22} << 32;
   if (x.raw() < kUnderflowRaw) return Q32{};
   if (x.raw() >= kOverflowRaw) return Q32::from_magnitude(Q32::kMaxMagnitude + 1U, false);
-  const std::int64_t k = d::mul_shift(x.raw(), d::kInvLn2Q62, 94);  // round(x / ln 2)
+  const std::int64_t k = d::mul_shift<94>(x.raw(), d::kInvLn2Q62);  // round(x / ln 2)
   const std::int64_t r_q58 = x.raw() * (std::int64_t{1} << 26) - k * d::kLn2HiQ58;  // exact
-  const std::int64_t r = r_q58 * 16 - d::mul_shift(k, d::kLn2LoQ70, 8);  // Q1.62, |r| <= ln2 / 2 + 2^-62
+  const std::int64_t r = r_q58 * 16 - d::mul_shift<8>(k, d::kLn2LoQ70);  // Q1.62, |r| <= ln2 / 2 + 2^-62
   // Second reduction by a table: r = j ln2/32 + r2, |j| <= 16, |r2| <= ln2/64 + 2^-58,
   // e^r = 2^(j/32) e^r2 with e^r2 by Taylor to r2^7 (truncation r2^8/8! < 2^-67).
-  const std::int64_t j = d::mul_shift(r, d::kInvLn2Q62, 119);  // round(32 r / ln 2)
+  const std::int64_t j = d::mul_shift<119>(r, d::kInvLn2Q62);  // round(32 r / ln 2)
   const std::int64_t r2 = r - j * d::kLn2Over32Q62;
   std::int64_t e2 = d::inv_fact(7);
-  for (int n = 6; n >= 0; --n) e2 = d::inv_fact(n) + d::mul_shift(r2, e2, 62);
-  const std::int64_t e = d::mul_shift(d::kExp2ThirtySecondsQ62[static_cast<std::size_t>(j + 16)], e2, 62);  // < 1.43 2^62
+  for (int n = 6; n >= 0; --n) e2 = d::inv_fact(n) + d::mul_shift<62>(r2, e2);
+  const std::int64_t e = d::mul_shift<62>(d::kExp2ThirtySecondsQ62[static_cast<std::size_t>(j + 16)], e2);  // < 1.43 2^62
   const int shift = 30 - static_cast<int>(k);  // result 2^32 = e^r 2^62 2^(k - 30)
   if (shift <= 0) {
     const wide::U128 big = wide::shift_left(wide::U128{0, static_cast<std::uint64_t>(e)}, -shift);
