@@ -18,6 +18,34 @@ TEST(PrescribedPerformance, EnvelopeDecaysFromRho0ToRhoInf) {
               (kEnvelope.rho_dot_m_s(1.3 + h) - kEnvelope.rho_dot_m_s(1.3 - h)) / (2 * h), 1e-8);
 }
 
+// The transform evaluates exp(-h t) once and shares it between rho, rho_dot and rho_ddot
+// (fewer exp calls for the fixed-point build). For float and double that must be the very
+// same arithmetic as the envelope's own formulas, Eq. (21) and its derivatives, with their
+// own exp each: the paper's runs stay reproducible bit for bit.
+template <typename T>
+void expect_shared_decay_bit_identical() {
+  const PerformanceEnvelopeAxis<T> env{T(3.5), T(0.01), T(0.6)};
+  for (int k = 0; k <= 30000; k += 7) {
+    const T t = static_cast<T>(k) / T(1000);
+    const T rho = (env.rho_0_m - env.rho_inf_m) * std::exp(-env.decay_rate_1_s * t) + env.rho_inf_m;
+    const T rho_dot = -env.decay_rate_1_s * (env.rho_0_m - env.rho_inf_m) * std::exp(-env.decay_rate_1_s * t);
+    const T rho_ddot =
+        env.decay_rate_1_s * env.decay_rate_1_s * (env.rho_0_m - env.rho_inf_m) * std::exp(-env.decay_rate_1_s * t);
+    ASSERT_EQ(env.rho_m(t), rho) << t;
+    ASSERT_EQ(env.rho_dot_m_s(t), rho_dot) << t;
+    ASSERT_EQ(env.rho_ddot_m_s2(t), rho_ddot) << t;
+    const auto s = prescribed_performance_transform(env, t, T(0.3) * rho, T(0.1));
+    ASSERT_EQ(s.rho_m, rho) << t;
+    ASSERT_EQ(s.v, rho_dot / rho) << t;
+    ASSERT_EQ(s.v_dot, rho_ddot / rho - s.v * s.v) << t;
+  }
+}
+
+TEST(PrescribedPerformance, SharedDecayGivesTheEnvelopeFormulasBitForBit) {
+  expect_shared_decay_bit_identical<double>();
+  expect_shared_decay_bit_identical<float>();
+}
+
 TEST(PrescribedPerformance, EpsilonIsZeroIfAndOnlyIfErrorIsZero) {
   for (double t : {0.0, 1.0, 5.0, 20.0}) {
     const double rho = kEnvelope.rho_m(t);
