@@ -47,7 +47,8 @@ TAIL_CALLS = "tail calls, jumps into other functions and fall-through count as c
 # functions without .ci data get fall-through edges.
 NORETURN_BL = "a `bl` ending a function is a noreturn call; only non-GCC code falls through"
 # `ldr sp, [pc, #N]` (SP from a literal: startup code) resets the stack and adds nothing.
-STACK_RESET = "`ldr sp, [pc, #N]` (startup stack reset) adds nothing"
+STACK_RESET = ("`ldr sp, [pc, #N]` (startup stack reset) and `movw rN; movt rN; mov sp, rN` (a switch to a "
+               "stack at a link-time address: the fault handlers' own stack) add nothing")
 # `ldr pc, [rT, rI, lsl #2]` after `cmp rI, #N` whose N+1 inline table words all point into
 # the function is a switch; any other computed write to PC is an indirect call.
 JUMP_TABLES = "`ldr pc, [rT, rI, lsl #2]` switch tables whose targets are all in the function are not calls"
@@ -189,12 +190,22 @@ def jump_table_ok(insns, i, start, end):
     return len(words) == count and all(start <= w and (end is None or w < end) for w in words)
 
 
+def switches_to_fixed_stack(insns, i):
+    """STACK_RESET: `mov sp, rN` right after `movw rN, #..; movt rN, #..` (a link-time address)."""
+    m = re.fullmatch(r"sp, (r\d+)", insns[i][2])
+    if not m or not re.fullmatch(r"mov(\.w)?", insns[i][1]) or i < 2:
+        return False
+    reg = m.group(1) + ","
+    return (re.sub(r"\.[nw]$", "", insns[i - 2][1]) == "movw" and insns[i - 2][2].startswith(reg)
+            and re.sub(r"\.[nw]$", "", insns[i - 1][1]) == "movt" and insns[i - 1][2].startswith(reg))
+
+
 def analyse_disasm(start, end, insns, fid):
     """{"frame", "sp_error", "calls": set of node ids, "indirect": [text], "falls"}."""
     out = {"frame": 0, "sp_error": None, "calls": set(), "indirect": [], "falls": False}
     for i, (addr, mn, ops) in enumerate(insns):
         try:
-            out["frame"] += sp_decrement(mn, ops)
+            out["frame"] += 0 if switches_to_fixed_stack(insns, i) else sp_decrement(mn, ops)
         except ValueError as e:
             out["sp_error"] = out["sp_error"] or f"unparsable stack adjustment at {addr:#x}: {e}"
         b, target = BRANCH.fullmatch(mn), re.search(r"([0-9a-f]+) <", ops)

@@ -9,12 +9,14 @@
 // tests/unit/fixed_point_math_test.cpp:
 //   sin, cos       quarter-turn reduction (exact, 1/(2 pi) to 2^-96), Taylor to x^15 / x^16   1 LSB
 //   tan            sin / cos from one reduction, one 128/64 division   1 LSB + 2^-56 tan^2
-//   atan2, atan    CORDIC vectoring, 40 iterations on operands normalised to 2^60     1 LSB
+//   atan2, atan    8 CORDIC steps on operands normalised to 2^60, the residual by its series   1 LSB
 //   asin           atan2(x, sqrt(1 - x^2)) with 1 - x^2 exact in 128 bits             1 LSB
-//   sqrt           digit-by-digit integer square root, exact, rounded                 0.5 LSB
-//   cbrt, |x|^2/3  m 2^3k with m in [1, 8); 5 Newton steps for m^-1/3 from a 7-entry seed   1 LSB
-//   log, atanh     ln n = b ln 2 + 2 artanh((m - 1)/(m + 1)), m in [0.7, 1.42), 11 terms  1 LSB
-//   exp            x = k ln 2 + r, |r| <= ln2/2, Taylor to r^15, shift by k    1 LSB + 2^-56 e^x
+//   sqrt           integer Newton from above (32-bit UDIV stage, two 128/64 steps), exact   0.5 LSB
+//   cbrt, |x|^2/3  m 2^3k with m in [1, 8); 3 Newton steps for m^-1/3 from a tangent seed   1 LSB
+//   log            ln n = b ln 2 + 2 artanh((m - 1)/(m + 1)), m in [0.7, 1.42), 11 terms  1 LSB
+//   atanh          one quotient (1 + x)/(1 - x) normalised to [2^60, 2^62), one log      1 LSB
+//   exp            x = k ln 2 + j ln2/32 + r2, a 2^(j/32) table, Taylor to r2^7   1 LSB + 2^-56 e^x
+// Cost per call on the Cortex-M3: docs/fixed-point.md ("Measured cost on the Cortex-M3").
 // Domain errors (sqrt or log of a negative, asin beyond +-1, atanh at or beyond +-1) and
 // results beyond the range return a rail (+-max, the fixed-point "non-finite") and count
 // in fixed_overflow_count(), as NaN and inf do in the float build.

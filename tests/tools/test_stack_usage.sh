@@ -144,6 +144,8 @@ if build asm_ok asm_main.cpp asm_frames.S; then
   check "asm: the tail call to asm_tail is added (84 + 8)" json asm_ok.json \
     'd["functions"]["asm_leaf"]["worst_bytes"] == 92'
   check "asm: handlers aliased to Default_Handler share one level" json asm_ok.json 'len(d["levels"]) == 1'
+  check "asm: movw/movt/mov sp (a switch to a fixed stack) adds no frame" json asm_ok.json \
+    'd["functions"]["asm_switch_stack"]["frame_bytes"] == 0'
 else
   check "asm_ok: builds" false
 fi

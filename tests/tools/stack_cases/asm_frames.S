@@ -26,3 +26,14 @@ asm_tail:
     push    {r4, lr}
     pop     {r4, pc}
     .size asm_tail, . - asm_tail
+
+@ A switch to a stack at a link-time address (the fault handlers' pattern): no frame here.
+    .global asm_switch_stack
+    .type asm_switch_stack, %function
+    .thumb_func
+asm_switch_stack:
+    movw    r3, #:lower16:g_sink
+    movt    r3, #:upper16:g_sink
+    mov     sp, r3
+    b.w     asm_tail
+    .size asm_switch_stack, . - asm_switch_stack

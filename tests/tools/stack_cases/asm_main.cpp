@@ -6,8 +6,12 @@ extern "C" void asm_recursive(int);
 volatile int g_sink;
 
 #ifndef ASM_BAD
+extern "C" void asm_switch_stack();
 int main() {
-  for (;;) asm_leaf(g_sink);
+  for (;;) {
+    asm_leaf(g_sink);
+    if (g_sink == 42) asm_switch_stack();
+  }
 }
 #else
 int main() {
