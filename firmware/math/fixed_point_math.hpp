@@ -125,11 +125,12 @@ constexpr std::int64_t exp_taylor15_q62(std::int64_t r) {
 }
 /// e^(j C) for j = -16..16 (Q1.62, index j + 16), C = kLn2Over32Q62 ~ ln 2 / 32: 2^(j/32)
 /// up to C's rounding, which cancels, as exp reduces by the same C.
-inline constexpr std::array<std::int64_t, 33> kExp2ThirtySecondsQ62 = [] {
+constexpr std::array<std::int64_t, 33> exp2_thirty_seconds_table() {
   std::array<std::int64_t, 33> t{};
   for (std::size_t i = 0; i < t.size(); ++i) t[i] = exp_taylor15_q62((static_cast<std::int64_t>(i) - 16) * kLn2Over32Q62);
   return t;
-}();
+}
+inline constexpr std::array<std::int64_t, 33> kExp2ThirtySecondsQ62 = exp2_thirty_seconds_table();
 
 /// Phase of x in turns, Q0.64: frac(x / (2 pi)) 2^64, wrapping for negative x.
 constexpr std::uint64_t phase_turns_q64(Q32 x) {
@@ -272,7 +273,7 @@ struct InvCbrtTangent {
   std::int64_t f_q62;
   std::int64_t g_q62;
 };
-inline constexpr std::array<InvCbrtTangent, 56> kInvCbrtTangentQ62 = [] {
+constexpr std::array<InvCbrtTangent, 56> inv_cbrt_tangent_table() {
   std::array<InvCbrtTangent, 56> t{};
   for (std::size_t i = 0; i < t.size(); ++i) {
     const std::int64_t c_q60 = (std::int64_t{1} << 60) + ((2 * static_cast<std::int64_t>(i) + 1) << 56);
@@ -282,7 +283,8 @@ inline constexpr std::array<InvCbrtTangent, 56> kInvCbrtTangentQ62 = [] {
     t[i] = InvCbrtTangent{f, mul_shift<62>(f_over_c, kInvThreeQ62)};  // g = f / (3 c), Q1.62
   }
   return t;
-}();
+}
+inline constexpr std::array<InvCbrtTangent, 56> kInvCbrtTangentQ62 = inv_cbrt_tangent_table();
 
 /// m^-1/3 (Q1.62) for m in [1, 8) (Q3.60): the tangent seed, then 3 Newton steps:
 /// relative error 8.7e-4 -> 1.5e-6 -> 4.6e-12 -> 4e-23 (was a 7-entry seed and 5 steps).

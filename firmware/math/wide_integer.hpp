@@ -196,11 +196,12 @@ constexpr std::uint64_t ceil_sqrt_u64(std::uint64_t n) {
 /// Seeds of the 32-bit stage: kSqrtSeed[i - 16] = ceil(sqrt((i + 1) 2^26)) >= sqrt(t) for
 /// every t in [i 2^26, (i + 1) 2^26), i = 16..63 (t in [2^30, 2^32)); relative error below
 /// sqrt(17/16) - 1 = 3.1 %.
-inline constexpr std::array<std::uint32_t, 48> kSqrtSeed = [] {
+constexpr std::array<std::uint32_t, 48> sqrt_seed_table() {
   std::array<std::uint32_t, 48> t{};
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<std::uint32_t>(ceil_sqrt_u64((std::uint64_t{i} + 17U) << 26));
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<std::uint32_t>(ceil_sqrt_u64((static_cast<std::uint64_t>(i) + 17U) << 26));
   return t;
-}();
+}
+inline constexpr std::array<std::uint32_t, 48> kSqrtSeed = sqrt_seed_table();
 
 /// floor(sqrt(n)) and n - root^2 for n < 2^98 (root < 2^49). Exact, by Newton's iteration
 /// on integers from above, x <- floor((x + floor(n / x)) / 2), which never goes below
