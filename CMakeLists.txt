@@ -21,6 +21,15 @@ target_compile_options(fc_warnings INTERFACE
   -Wall -Wextra -Wconversion -Wsign-conversion -Wdouble-promotion -Wshadow -Wpedantic
   $<$<BOOL:${FC_WERROR}>:-Werror>)
 
+# Extra compile options for the libraries that hold the simulation's and the controller's hot
+# code (preset host-debug: -O1, docs/reliability.md section 7); empty elsewhere.
+set(FC_HOT_LIBRARY_OPTIONS "" CACHE STRING "compile options added to the hot libraries")
+function(fc_hot_library target)
+  if(FC_HOT_LIBRARY_OPTIONS)
+    target_compile_options(${target} PRIVATE ${FC_HOT_LIBRARY_OPTIONS})
+  endif()
+endfunction()
+
 if(CMAKE_CROSSCOMPILING)
   # Cortex-M4F (preset stm32f405): the float core, the STM32F405 HAL, the flight image
   # and the emulated test images that run under qemu-system-arm.

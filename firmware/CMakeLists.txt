@@ -12,6 +12,7 @@ target_include_directories(fc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fc_core PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)
 target_compile_definitions(fc_core PUBLIC EIGEN_NO_MALLOC)
 target_compile_options(fc_core PRIVATE -fno-exceptions -fno-rtti)
+fc_hot_library(fc_core)
 
 if(NOT CMAKE_CROSSCOMPILING)
   # The Q31.32 fixed-point core (docs/fixed-point.md): host only until the FPU-less target

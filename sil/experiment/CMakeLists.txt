@@ -7,6 +7,7 @@ add_library(sil_experiment STATIC
   summary_report.cpp
 )
 target_link_libraries(sil_experiment PUBLIC fc_core sil_plant PRIVATE fc_protocol fc_warnings)
+fc_hot_library(sil_experiment)
 
 add_executable(helix_experiment helix_experiment_main.cpp)
 target_link_libraries(helix_experiment PRIVATE sil_experiment fc_warnings)

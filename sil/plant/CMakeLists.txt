@@ -12,3 +12,4 @@ add_library(sil_plant STATIC
 # Users write #include "sil/plant/quadrotor_plant.hpp": the repository root is the include dir.
 target_include_directories(sil_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(sil_plant PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)
+fc_hot_library(sil_plant)
