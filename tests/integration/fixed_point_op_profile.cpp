@@ -24,119 +24,24 @@
 
 #include <Eigen/Core>
 
-#include "firmware/math/fixed_point.hpp"
-#include "firmware/math/scalar_math.hpp"
+#include "tests/support/observed_double.hpp"
 
 namespace counting {
 
-// The operations the Q32 build prices separately (its facade's own overloads).
-enum Op : std::size_t {
-  kAdd,  // + and - (16 instructions each on the M3)
-  kMul,
-  kDiv,
-  kSin,
-  kCos,
-  kTan,
-  kAsin,
-  kAtan,
-  kAtan2,
-  kSqrt,
-  kSignedPowHalf,
-  kCbrt,
-  kSignedPowTwoThirds,
-  kExp,
-  kLog,
-  kAtanh,
-  kWrapPi,
-  kFloor,
-  kFma,
-  kCubeTimes,
-  kOpCount
-};
-inline constexpr std::array<const char*, kOpCount> kOpNames = {
-    "add",  "mul",  "div",  "sin",  "cos",  "tan",  "asin",  "atan",  "atan2",   "sqrt",
-    "signed_pow_half", "cbrt", "signed_pow_two_thirds", "exp", "log", "atanh", "wrap_pi", "floor", "fma", "cube_times"};
-inline std::array<std::uint64_t, kOpCount> g_calls{};
-inline double count(Op op, double v) {
-  ++g_calls[op];
-  return v;
-}
+using fc::test::kObservedOpCount;
+using fc::test::ObservedOp;
+inline std::array<std::uint64_t, kObservedOpCount> g_calls{};
 
-struct C {
-  double v = 0.0;
-  constexpr C() = default;
-  constexpr explicit C(double x) : v(x) {}
-  template <typename I>
-    requires std::is_integral_v<I>
-  constexpr explicit C(I x) : v(static_cast<double>(x)) {}
-  C operator-() const { return C(-v); }
-  friend C operator+(C a, C b) { return C(count(kAdd, a.v + b.v)); }
-  friend C operator-(C a, C b) { return C(count(kAdd, a.v - b.v)); }
-  friend C operator*(C a, C b) { return C(count(kMul, a.v * b.v)); }
-  friend C operator/(C a, C b) { return C(count(kDiv, a.v / b.v)); }
-  C& operator+=(C b) { return *this = *this + b; }
-  C& operator-=(C b) { return *this = *this - b; }
-  C& operator*=(C b) { return *this = *this * b; }
-  C& operator/=(C b) { return *this = *this / b; }
-  friend bool operator<(C a, C b) { return a.v < b.v; }
-  friend bool operator>(C a, C b) { return a.v > b.v; }
-  friend bool operator<=(C a, C b) { return a.v <= b.v; }
-  friend bool operator>=(C a, C b) { return a.v >= b.v; }
-  friend bool operator==(C a, C b) { return a.v == b.v; }
-  friend bool operator!=(C a, C b) { return a.v != b.v; }
+/// Counts each call of each operation; the value passes unchanged.
+struct CallCounter {
+  static double note(ObservedOp op, double v) {
+    ++g_calls[static_cast<std::size_t>(op)];
+    return v;
+  }
 };
+using C = fc::test::ObservedDouble<CallCounter>;
 
 }  // namespace counting
-
-namespace fc::math {
-using counting::C;
-using counting::count;
-inline C sin(C x) { return C(count(counting::kSin, std::sin(x.v))); }
-inline C cos(C x) { return C(count(counting::kCos, std::cos(x.v))); }
-inline C tan(C x) { return C(count(counting::kTan, std::tan(x.v))); }
-inline C asin(C x) { return C(count(counting::kAsin, std::asin(x.v))); }
-inline C atan(C x) { return C(count(counting::kAtan, std::atan(x.v))); }
-inline C atan2(C y, C x) { return C(count(counting::kAtan2, std::atan2(y.v, x.v))); }
-inline C sqrt(C x) { return C(count(counting::kSqrt, std::sqrt(x.v))); }
-inline C cbrt(C x) { return C(count(counting::kCbrt, std::cbrt(x.v))); }
-inline C exp(C x) { return C(count(counting::kExp, std::exp(x.v))); }
-inline C log(C x) { return C(count(counting::kLog, std::log(x.v))); }
-inline C floor(C x) { return C(count(counting::kFloor, std::floor(x.v))); }
-inline C fma(C x, C y, C z) { return C(count(counting::kFma, std::fma(x.v, y.v, z.v))); }
-inline C abs(C x) { return C(std::fabs(x.v)); }
-inline C sign(C x) { return C(math::sign(x.v)); }
-inline C clamp(C x, C lo, C hi) { return C(math::clamp(x.v, lo.v, hi.v)); }
-inline C square(C x) { return x * x; }
-inline bool is_finite(C x) { return std::isfinite(x.v); }
-inline bool isfinite(C x) { return std::isfinite(x.v); }
-inline bool isnan(C x) { return std::isnan(x.v); }
-inline bool isinf(C x) { return std::isinf(x.v); }
-inline C signed_pow_half(C x) { return C(count(counting::kSignedPowHalf, math::signed_pow_half(x.v))); }
-inline C signed_pow_two_thirds(C x) { return C(count(counting::kSignedPowTwoThirds, math::signed_pow_two_thirds(x.v))); }
-inline C atanh(C x) { return C(count(counting::kAtanh, math::atanh(x.v))); }
-inline C wrap_pi(C x) { return C(count(counting::kWrapPi, math::wrap_pi(x.v))); }
-inline C cube_times(C x, C k) { return C(count(counting::kCubeTimes, math::cube_times(x.v, k.v))); }
-}  // namespace fc::math
-
-namespace counting {
-using fc::math::abs;
-using fc::math::isfinite;
-using fc::math::sqrt;
-}  // namespace counting
-
-namespace Eigen {
-template <>
-struct NumTraits<counting::C> : NumTraits<double> {
-  using Real = counting::C;
-  using NonInteger = counting::C;
-  using Literal = counting::C;
-  using Nested = counting::C;
-  static counting::C epsilon() { return counting::C(NumTraits<double>::epsilon()); }
-  static counting::C dummy_precision() { return counting::C(1e-12); }
-  static counting::C highest() { return counting::C(NumTraits<double>::highest()); }
-  static counting::C lowest() { return counting::C(NumTraits<double>::lowest()); }
-};
-}  // namespace Eigen
 
 #include "firmware/app/flight_controller.hpp"
 #include "sil/plant/quadrotor_plant.hpp"
@@ -145,7 +50,8 @@ struct NumTraits<counting::C> : NumTraits<double> {
 namespace {
 
 using counting::C;
-using counting::kOpCount;
+using counting::ObservedOp;
+constexpr std::size_t kOpCount = counting::kObservedOpCount;
 using Calls = std::array<std::uint64_t, kOpCount>;
 
 std::map<std::string, double> read_costs(const char* path) {
@@ -164,27 +70,27 @@ std::map<std::string, double> read_costs(const char* path) {
 
 /// The M3 cost of one call; ops the table does not list directly are priced by what
 /// their Q32 overload calls (fixed_point_math.hpp).
-double cost_of(std::size_t op, const std::map<std::string, double>& c) {
+double cost_of(std::size_t op_index, const std::map<std::string, double>& c) {
   auto get = [&](const char* n) { return c.count(n) != 0U ? c.at(n) : 0.0; };
-  switch (op) {
-    case counting::kAdd: return get("add");
-    case counting::kMul: return get("mul");
-    case counting::kDiv: return get("div");
-    case counting::kSin: return get("sin");
-    case counting::kCos: return get("cos");
-    case counting::kAtan2: return get("atan2");
-    case counting::kAtan: return c.count("atan") != 0U ? get("atan") : get("atan2");
-    case counting::kAsin: return get("asin_incl_div") - get("div");
-    case counting::kSqrt: return get("sqrt");
-    case counting::kSignedPowHalf: return get("sqrt");
-    case counting::kCbrt: return get("cbrt");
-    case counting::kSignedPowTwoThirds: return get("signed_pow_two_thirds");
-    case counting::kExp: return get("exp_incl_div") - get("div");
-    case counting::kLog: return get("log");
-    case counting::kAtanh: return get("atanh_incl_div") - get("div");
-    case counting::kCubeTimes: return 3.0 * get("mul");
-    case counting::kFma: return get("fma");
-    case counting::kWrapPi: return get("wrap_pi");
+  switch (static_cast<ObservedOp>(op_index)) {
+    case ObservedOp::kAdd: return get("add");
+    case ObservedOp::kMul: return get("mul");
+    case ObservedOp::kDiv: return get("div");
+    case ObservedOp::kSin: return get("sin");
+    case ObservedOp::kCos: return get("cos");
+    case ObservedOp::kAtan2: return get("atan2");
+    case ObservedOp::kAtan: return c.count("atan") != 0U ? get("atan") : get("atan2");
+    case ObservedOp::kAsin: return get("asin_incl_div") - get("div");
+    case ObservedOp::kSqrt: return get("sqrt");
+    case ObservedOp::kSignedPowHalf: return get("sqrt");
+    case ObservedOp::kCbrt: return get("cbrt");
+    case ObservedOp::kSignedPowTwoThirds: return get("signed_pow_two_thirds");
+    case ObservedOp::kExp: return get("exp_incl_div") - get("div");
+    case ObservedOp::kLog: return get("log");
+    case ObservedOp::kAtanh: return get("atanh_incl_div") - get("div");
+    case ObservedOp::kCubeTimes: return 3.0 * get("mul");
+    case ObservedOp::kFma: return get("fma");
+    case ObservedOp::kWrapPi: return get("wrap_pi");
     default: return 0.0;
   }
 }
@@ -255,7 +161,7 @@ int main(int argc, char** argv) {
     const double att_mean = attitude_sum[op] / static_cast<double>(attitude_ticks);
     if (worst[op] == 0U && both_mean == 0.0 && att_mean == 0.0) continue;
     const double unit = cost_of(op, costs);
-    std::printf("%-22s %10.0f %12llu %12.1f %10.1f %12.0f\n", counting::kOpNames[op], unit,
+    std::printf("%-22s %10.0f %12llu %12.1f %10.1f %12.0f\n", fc::test::kObservedOpNames[op], unit,
                 static_cast<unsigned long long>(worst[op]), both_mean, att_mean, unit * static_cast<double>(worst[op]));
   }
   if (!costs.empty()) std::printf("priced total of the worst tick: %.0f instructions\n", worst_cost);

@@ -15,8 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "firmware/math/fixed_point.hpp"
-#include "firmware/math/scalar_math.hpp"
+#include "tests/support/observed_double.hpp"
 
 // --- The probe scalar (test only) -------------------------------------------------------
 namespace probe {
@@ -46,81 +45,13 @@ inline double note(double v) {
   return v;
 }
 
-struct P {
-  double v = 0.0;
-  constexpr P() = default;
-  constexpr explicit P(double x) : v(x) {}
-  template <typename I>
-    requires std::is_integral_v<I>
-  constexpr explicit P(I x) : v(static_cast<double>(x)) {}
-  static P r(double x) { return P(note(x)); }
-  P operator-() const { return P(-v); }
-  friend P operator+(P a, P b) { return r(a.v + b.v); }
-  friend P operator-(P a, P b) { return r(a.v - b.v); }
-  friend P operator*(P a, P b) { return r(a.v * b.v); }
-  friend P operator/(P a, P b) { return r(a.v / b.v); }
-  P& operator+=(P b) { return *this = *this + b; }
-  P& operator-=(P b) { return *this = *this - b; }
-  P& operator*=(P b) { return *this = *this * b; }
-  P& operator/=(P b) { return *this = *this / b; }
-  friend bool operator<(P a, P b) { return a.v < b.v; }
-  friend bool operator>(P a, P b) { return a.v > b.v; }
-  friend bool operator<=(P a, P b) { return a.v <= b.v; }
-  friend bool operator>=(P a, P b) { return a.v >= b.v; }
-  friend bool operator==(P a, P b) { return a.v == b.v; }
-  friend bool operator!=(P a, P b) { return a.v != b.v; }
+/// Records the magnitude of every value the core computes; the value passes unchanged.
+struct MagnitudeRecorder {
+  static double note(fc::test::ObservedOp /*op*/, double v) { return probe::note(v); }
 };
+using P = fc::test::ObservedDouble<MagnitudeRecorder>;
 
 }  // namespace probe
-
-namespace fc::math {
-using probe::P;
-inline P sin(P x) { return P::r(std::sin(x.v)); }
-inline P cos(P x) { return P::r(std::cos(x.v)); }
-inline P tan(P x) { return P::r(std::tan(x.v)); }
-inline P asin(P x) { return P::r(std::asin(x.v)); }
-inline P atan(P x) { return P::r(std::atan(x.v)); }
-inline P atan2(P y, P x) { return P::r(std::atan2(y.v, x.v)); }
-inline P sqrt(P x) { return P::r(std::sqrt(x.v)); }
-inline P cbrt(P x) { return P::r(std::cbrt(x.v)); }
-inline P exp(P x) { return P::r(std::exp(x.v)); }
-inline P log(P x) { return P::r(std::log(x.v)); }
-inline P floor(P x) { return P::r(std::floor(x.v)); }
-inline P fma(P x, P y, P z) { return P::r(std::fma(x.v, y.v, z.v)); }
-inline P abs(P x) { return P(std::fabs(x.v)); }
-inline P sign(P x) { return P(math::sign(x.v)); }
-inline P clamp(P x, P lo, P hi) { return P(math::clamp(x.v, lo.v, hi.v)); }
-inline P square(P x) { return x * x; }
-inline bool is_finite(P x) { return std::isfinite(x.v); }
-inline bool isfinite(P x) { return std::isfinite(x.v); }
-inline bool isnan(P x) { return std::isnan(x.v); }
-inline bool isinf(P x) { return std::isinf(x.v); }
-inline P signed_pow_half(P x) { return P::r(math::signed_pow_half(x.v)); }
-inline P signed_pow_two_thirds(P x) { return P::r(math::signed_pow_two_thirds(x.v)); }
-inline P atanh(P x) { return P::r(math::atanh(x.v)); }
-inline P wrap_pi(P x) { return P::r(math::wrap_pi(x.v)); }
-inline P cube_times(P x, P k) { return P::r(math::cube_times(x.v, k.v)); }
-}  // namespace fc::math
-
-namespace probe {
-using fc::math::abs;
-using fc::math::isfinite;
-using fc::math::sqrt;
-}  // namespace probe
-
-namespace Eigen {
-template <>
-struct NumTraits<probe::P> : NumTraits<double> {
-  using Real = probe::P;
-  using NonInteger = probe::P;
-  using Literal = probe::P;
-  using Nested = probe::P;
-  static probe::P epsilon() { return probe::P(NumTraits<double>::epsilon()); }
-  static probe::P dummy_precision() { return probe::P(1e-12); }
-  static probe::P highest() { return probe::P(NumTraits<double>::highest()); }
-  static probe::P lowest() { return probe::P(NumTraits<double>::lowest()); }
-};
-}  // namespace Eigen
 
 #include "firmware/app/flight_controller.hpp"
 #include "firmware/guidance/reference_trajectory.hpp"
