@@ -25,7 +25,8 @@ endforeach()
 # estimator images measure the core's -O3 copies; emulated_flight_timing counts these).
 set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 # The receivers' per-frame glue (state, command, esc.Status) likewise.
-set_source_files_properties(vehicle_state_input.cpp vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+set_source_files_properties(vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+set_source_files_properties(vehicle_state_input.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 
 # fc_image(NAME MEMORY_LD SOURCES...): one linked image with its map, next to the ELF.
 function(fc_image name memory_ld)
