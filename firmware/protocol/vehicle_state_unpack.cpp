@@ -24,6 +24,10 @@ template <typename Scalar>
 bool unpack_vehicle_state(const VehicleStatePayload& payload, VehicleState<Scalar>& state) {
   VehicleStateValues<Scalar> v{};
   std::size_t bit = 0;
+  // Unrolled: each field's width and offset become constants, so each read is a few shifts
+  // instead of the generic chunk loop (the 1 kHz drain decodes one state per tick;
+  // docs/target.md "The flight application's 1 ms").
+#pragma GCC unroll 12
   for (std::size_t i = 0; i < kVehicleStateFieldCount; ++i) {
     const VehicleStateField& f = kVehicleStateFields[i];
     const std::int32_t code = dsdl_read_signed(payload.data(), payload.size(), bit, f.bits);
