@@ -64,6 +64,8 @@ constexpr std::uint32_t dsdl_read_unsigned(const std::uint8_t* buffer, std::size
   if (bit_length < 1U || bit_length > 32U || bit_offset + bit_length > buffer_bytes * 8U) return 0U;
   std::uint32_t value = 0;
   std::size_t in = bit_offset;
+  // At most 4 chunks: unrolled, a read at a constant offset and length folds to a few shifts.
+#pragma GCC unroll 4
   for (unsigned chunk_start = 0; chunk_start < bit_length; chunk_start += 8U) {
     const unsigned chunk_bits = bit_length - chunk_start < 8U ? bit_length - chunk_start : 8U;
     value |= detail::read_chunk(buffer, buffer_bytes, in, chunk_bits) << chunk_start;

@@ -129,6 +129,7 @@ class EscStatusReceiver {
 
  private:
   static constexpr std::size_t kStreamBytes = 2U + kEscStatusPayloadBytes;  ///< CRC, then payload
+  static constexpr TransferCrc kCrcSeed = transfer_crc_seed(kEscStatusSignature);
 
   static bool reject(std::uint32_t& counter) {
     saturating_bump(counter);
@@ -143,7 +144,7 @@ class EscStatusReceiver {
     EscStatusPayload payload{};
     for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = stream_[2U + i];
     const auto crc = static_cast<std::uint16_t>(stream_[0] | (stream_[1] << 8U));
-    if (transfer_crc(kEscStatusSignature, payload.data(), payload.size()) != crc) return reject(counters_.bad_crc);
+    if (transfer_crc_from_seed(kCrcSeed, payload.data(), payload.size()) != crc) return reject(counters_.bad_crc);
     if (!accept_transfer_id_order(has_last_, last_time_us_, last_transfer_id_, now_us, open_transfer_id_,
                                   config_.transfer_id_timeout_us, counters_)) {
       return false;

@@ -4,8 +4,7 @@
 // bytes of the first frame. Folding the signature in means a receiver with a different
 // definition of the type rejects the transfer instead of misreading it.
 //
-// Bitwise, not table-driven: about 27 bytes per transfer at 1 kHz cost nothing, and a
-// 512-byte table would cost flash for no gain.
+// Table-driven (detail::kCrcTable); a receiver starts from its data type's constant seed.
 #pragma once
 
 #include <cstddef>
@@ -61,13 +60,26 @@ constexpr std::uint16_t crc16_ccitt_false(const std::uint8_t* bytes, std::size_t
   return crc.value();
 }
 
+/// The CRC state after a data type signature: a constant of the data type, so a receiver
+/// that holds it as `constexpr` adds only the payload per transfer (the signature's eight
+/// steps with 64-bit shifts cost about 100 instructions per transfer on the Cortex-M4F,
+/// docs/target.md "The flight application's 1 ms").
+constexpr TransferCrc transfer_crc_seed(std::uint64_t data_type_signature) {
+  TransferCrc crc;
+  crc.add_signature(data_type_signature);
+  return crc;
+}
+
+/// The CRC of a payload continued from a seed (transfer_crc_seed()).
+constexpr std::uint16_t transfer_crc_from_seed(TransferCrc seed, const std::uint8_t* payload, std::size_t count) {
+  seed.add(payload, count);
+  return seed.value();
+}
+
 /// The CRC a multi-frame transfer of this data type and payload carries.
 constexpr std::uint16_t transfer_crc(std::uint64_t data_type_signature, const std::uint8_t* payload,
                                      std::size_t count) {
-  TransferCrc crc;
-  crc.add_signature(data_type_signature);
-  crc.add(payload, count);
-  return crc.value();
+  return transfer_crc_from_seed(transfer_crc_seed(data_type_signature), payload, count);
 }
 
 }  // namespace fc::protocol

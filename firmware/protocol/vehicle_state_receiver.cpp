@@ -14,6 +14,8 @@ constexpr std::size_t kPiece = kFrameDlc - 1U;  // data bytes per frame before t
 
 static_assert(kFramesPerTransfer * kPiece == 2 + kVehicleStatePayloadBytes, "three full frames per transfer");
 
+constexpr TransferCrc kCrcSeed = transfer_crc_seed(kVehicleStateSignature);  // folded at compile time
+
 void bump(std::uint32_t& counter) { saturating_bump(counter); }  // vehicle_state_common.hpp
 
 }  // namespace
@@ -84,7 +86,7 @@ bool BasicVehicleStateReceiver<Scalar>::complete_transfer(std::uint64_t timestam
   VehicleStatePayload payload{};
   for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = buffer_[2 + i];
   const auto received_crc = static_cast<std::uint16_t>(buffer_[0] | (buffer_[1] << 8));
-  if (transfer_crc(kVehicleStateSignature, payload.data(), payload.size()) != received_crc) {
+  if (transfer_crc_from_seed(kCrcSeed, payload.data(), payload.size()) != received_crc) {
     bump(counters_.bad_crc);
     return false;
   }
