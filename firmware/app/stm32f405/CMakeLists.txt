@@ -23,7 +23,7 @@ endforeach()
 # estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
 # loops, instantiated in flight_loops.cpp, are -Os here too (the emulated helix, profiles and
 # estimator images measure the core's -O3 copies; emulated_flight_timing counts these).
-set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os" COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 # The receivers' per-frame glue (state, command, esc.Status) likewise.
 set_source_files_properties(vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 set_source_files_properties(vehicle_state_input.cpp PROPERTIES COMPILE_OPTIONS "-O2")
