@@ -23,10 +23,15 @@ endforeach()
 # estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
 # loops, instantiated in flight_loops.cpp, are -Os here too (the emulated helix, profiles and
 # estimator images measure the core's -O3 copies; emulated_flight_timing counts these).
-set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os" COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
-# The receivers' per-frame glue (state, command, esc.Status) likewise.
+set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+# At -Os GCC calls Eigen's per-coefficient helpers out of line (EIGEN_STRONG_INLINE is plain
+# `inline` on GCC): forced inline here, the loops are both faster and smaller (README "Timing").
+set_source_files_properties(flight_loops.cpp PROPERTIES
+  COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
+# The boot and the transmit glue for size; the receivers' per-frame glue (state, command,
+# esc.Status: up to 16 frames per 1 ms) at -O3, +384 B over -Os (README "Timing").
 set_source_files_properties(vehicle_link.cpp image_main.cpp PROPERTIES COMPILE_OPTIONS "-Os")
-set_source_files_properties(vehicle_state_input.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+set_source_files_properties(vehicle_state_input.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 
 # fc_image(NAME MEMORY_LD SOURCES...): one linked image with its map, next to the ELF.
 function(fc_image name memory_ld)
