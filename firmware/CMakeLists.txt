@@ -11,6 +11,11 @@ add_library(fc_core STATIC
 target_include_directories(fc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fc_core PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)
 target_compile_definitions(fc_core PUBLIC EIGEN_NO_MALLOC)
+# Its users link its instantiations of the controller, the estimator and the reference instead of
+# compiling their own (the templates' headers; docs/reliability.md section 7). Host only.
+if(NOT CMAKE_CROSSCOMPILING)
+  target_compile_definitions(fc_core PUBLIC FC_EXTERN_CORE_INSTANTIATIONS=1)
+endif()
 target_compile_options(fc_core PRIVATE -fno-exceptions -fno-rtti)
 fc_hot_library(fc_core)
 

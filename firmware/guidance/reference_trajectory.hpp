@@ -192,3 +192,14 @@ class ReferenceTrajectory {
 };
 
 }  // namespace fc
+
+// Host builds compile this template once per scalar, in fc_core (firmware/core_instantiations.cpp),
+// and every unit that links fc_core uses that copy (FC_EXTERN_CORE_INSTANTIATIONS, set by fc_core
+// for its users) instead of instantiating its own: docs/reliability.md section 7. Not on the
+// STM32F405, whose flight image instantiates the loops in its own -Os unit.
+#if defined(FC_EXTERN_CORE_INSTANTIATIONS)
+namespace fc {
+extern template class ReferenceTrajectory<float>;
+extern template class ReferenceTrajectory<double>;
+}  // namespace fc
+#endif
