@@ -39,22 +39,13 @@ fc::protocol::BasicRawImuReceiver<float> g_imu_rx;
 fc::protocol::BasicMocapPoseReceiver<float> g_pose_rx;
 fc::target::EstimatorReplayRecord g_chunk[kChunkRecords];
 
-struct Maximum {
-  std::uint32_t value = 0;
-  std::uint64_t tick = 0;
-  void add(std::uint32_t v, std::uint64_t k) {
-    if (v > value) {
-      value = v;
-      tick = k;
-    }
-  }
-};
+using fc::target::InstructionMaximum;
 
 struct Parts {
-  Maximum can_rx, estimator_fix, estimator_no_fix, controller_both, controller_attitude, can_tx, total;
+  InstructionMaximum can_rx, estimator_fix, estimator_no_fix, controller_both, controller_attitude, can_tx, total;
 };
 
-void print(const char* key, const Maximum& m) { Line().text("est_insn ").text(key).text(" ").u64(m.value).text(" ").u64(m.tick).emit(); }
+void print(const char* key, const InstructionMaximum& m) { Line().text("est_insn ").text(key).text(" ").u64(m.value).text(" ").u64(m.tick).emit(); }
 
 float absolute(float v) { return v < 0.0f ? -v : v; }
 

@@ -37,6 +37,7 @@
 #include "firmware/app/spsc_ring.hpp"
 #include "firmware/app/stm32f405/flight_loops.hpp"
 #include "firmware/app/stm32f405/flight_status.hpp"
+#include "firmware/app/stm32f405/smoke/reference_follower.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 #include "firmware/app/stm32f405/vehicle_state_input.hpp"
 #include "firmware/model/vehicle_model.hpp"
@@ -174,22 +175,6 @@ namespace {
 // --- The world -------------------------------------------------------------------------------
 fc::VehicleState<double> g_vehicle{};  ///< at rest on the ground at the origin
 std::uint8_t g_state_tid = 0, g_esc_tid = 0, g_command_tid = 0;
-
-void follow(const app::FlightModeOutput<float>& mode) {
-  if (mode.drive != app::RotorDrive::kClosedLoop) {
-    for (double& v : g_vehicle.velocity_m_s) v = 0.0;
-    return;
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    g_vehicle.position_m[i] = static_cast<double>(mode.reference.position_m[static_cast<int>(i)]);
-    g_vehicle.velocity_m_s[i] = static_cast<double>(mode.reference.velocity_m_s[static_cast<int>(i)]);
-  }
-  g_vehicle.euler_rad[2] = static_cast<double>(mode.reference.yaw_rad);
-  if (g_vehicle.position_m[2] > 0.0) {  // the ground holds it up (z down)
-    g_vehicle.position_m[2] = 0.0;
-    g_vehicle.velocity_m_s[2] = 0.0;
-  }
-}
 
 /// This tick's 16 frames, in arrival order (encoded here, outside the counted work: the other
 /// nodes' side).
@@ -337,16 +322,7 @@ void record_answer(std::uint64_t tick, const app::FlightModeOutput<float>& out) 
 }
 
 // --- The counts ------------------------------------------------------------------------------
-struct Maximum {
-  std::uint32_t value = 0;
-  std::uint64_t tick = 0;
-  void add(std::uint32_t v, std::uint64_t k) {
-    if (v > value) {
-      value = v;
-      tick = k;
-    }
-  }
-};
+using fc::target::InstructionMaximum;
 
 /// One 1 ms: the receive interrupt's pushes, the TIM2 tick split into its parts, EXTI0's position run.
 struct Millisecond {
@@ -357,10 +333,10 @@ struct Millisecond {
 };
 
 struct Worst {
-  Maximum can_rx_isr, drain, inputs, modes, attitude, modes_and_attitude, raw_command, node_status, rest, tim2, position,
+  InstructionMaximum can_rx_isr, drain, inputs, modes, attitude, modes_and_attitude, raw_command, node_status, rest, tim2, position,
       total, total_without_node_status;
-  Maximum modes_without_command, drain_command_frame, drain_state_transfer, drain_esc_status_transfer;
-  Maximum modes_by_command[app::kCommandKindCount];
+  InstructionMaximum modes_without_command, drain_command_frame, drain_state_transfer, drain_esc_status_transfer;
+  InstructionMaximum modes_by_command[app::kCommandKindCount];
   Millisecond worst_ms{};
   std::uint64_t worst_ms_tick = 0;
   std::uint64_t ticks = 0, position_runs = 0, split_ticks = 0, unsplit_controller_ticks = 0;
@@ -373,7 +349,7 @@ std::uint32_t since(std::uint32_t from, std::uint32_t to, std::uint32_t overhead
   return d > overhead ? d - overhead : 0U;
 }
 
-void print(const char* key, const Maximum& m) {
+void print(const char* key, const InstructionMaximum& m) {
   Line().text("ft_part ").text(key).text(" ").u64(m.value).text(" ").u64(m.tick).emit();
 }
 
@@ -388,7 +364,7 @@ bool fly(std::uint32_t overhead) {
     g_instructions_total += top - previous;  // every instruction of the run, the world's included
     previous = top;
     const app::FlightModeOutput<float>& before = app::last_mode_output();
-    follow(before);
+    app::follow_reference(before, g_vehicle);
     const bool closed_loop = before.drive == app::RotorDrive::kClosedLoop;
     const bool position_phase = closed_loop && any_position && (k - last_position_tick) % kPositionDivider == 0U;
     const app::FlightCommand<float> command = mission_command(k, position_phase);
@@ -516,7 +492,7 @@ bool fly(std::uint32_t overhead) {
   print("total_without_node_status", w.total_without_node_status);
   print("total", w.total);
   for (std::size_t i = 0; i < app::kCommandKindCount; ++i) {
-    const Maximum& m = w.modes_by_command[i];
+    const InstructionMaximum& m = w.modes_by_command[i];
     if (m.value == 0U) continue;
     Line().text("ft_modes_command ").text(app::command_kind_name(static_cast<app::CommandKind>(i)).data()).text(" ")
         .u64(m.value).text(" ").u64(m.tick).emit();

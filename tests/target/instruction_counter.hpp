@@ -25,4 +25,16 @@ class InstructionCounter {
   static constexpr std::uint32_t kTim2Cnt = kTim2Base + 0x24;
 };
 
+/// The largest count of a measured part and the tick it came from (the first, on a tie).
+struct InstructionMaximum {
+  std::uint32_t value = 0;
+  std::uint64_t tick = 0;
+  void add(std::uint32_t v, std::uint64_t k) {
+    if (v > value) {
+      value = v;
+      tick = k;
+    }
+  }
+};
+
 }  // namespace fc::target

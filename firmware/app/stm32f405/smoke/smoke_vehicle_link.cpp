@@ -16,6 +16,7 @@
 
 #include "firmware/app/stm32f405/flight_loops.hpp"
 #include "firmware/app/stm32f405/flight_status.hpp"
+#include "firmware/app/stm32f405/smoke/reference_follower.hpp"
 #include "firmware/app/stm32f405/smoke/smoke_vehicle.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 #include "firmware/app/stm32f405/vehicle_state_input.hpp"
@@ -44,23 +45,6 @@ SmokeWorldControl g_control;
 SmokeVehicleReport g_report;
 fc::VehicleState<double> g_vehicle{};  ///< at rest on the ground at the origin
 
-void follow(const FlightModeOutput<float>& mode) {
-  if (mode.drive != RotorDrive::kClosedLoop) {
-    for (double& v : g_vehicle.velocity_m_s) v = 0.0;  // held (or on the ground): at rest
-    return;
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    // The vehicle's side works in double, as the plant's (it encodes with the plant's encoder).
-    g_vehicle.position_m[i] = static_cast<double>(mode.reference.position_m[static_cast<int>(i)]);
-    g_vehicle.velocity_m_s[i] = static_cast<double>(mode.reference.velocity_m_s[static_cast<int>(i)]);
-  }
-  g_vehicle.euler_rad[2] = static_cast<double>(mode.reference.yaw_rad);
-  if (g_vehicle.position_m[2] > 0.0) {  // the ground holds it up (z down)
-    g_vehicle.position_m[2] = 0.0;
-    g_vehicle.velocity_m_s[2] = 0.0;
-  }
-}
-
 void send_esc_status(std::uint64_t tick, std::uint64_t now_us) {
   if (tick % kEscStatusEveryTicks != 0U) return;
   protocol::EscStatusMessage m;
@@ -80,7 +64,7 @@ void drain_vehicle_link() {
   const std::uint64_t tick = g_drains++;
   const std::uint64_t now_us = hal::tick_timer().now_us();
   g_control = smoke_ground_station_tick(tick, now_us);
-  follow(last_mode_output());
+  follow_reference(last_mode_output(), g_vehicle);
   send_esc_status(tick, now_us);
   if (!g_control.state_on) return;
   std::array<protocol::CanFrame, protocol::kVehicleStateFrameCount> frames{};
