@@ -11,8 +11,10 @@ add_library(fc_core STATIC
 target_include_directories(fc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fc_core PUBLIC fc_interfaces Eigen3::Eigen PRIVATE fc_warnings)
 target_compile_definitions(fc_core PUBLIC EIGEN_NO_MALLOC)
-# Its users link its instantiations of the controller, the estimator and the reference instead of
-# compiling their own (the templates' headers; docs/reliability.md section 7). Host only.
+# Its users link its float and double instantiations of the controller, the estimator and the
+# reference (extern template at the end of their headers) instead of compiling their own in every
+# unit: a third less CPU for the sanitizer build (docs/reliability.md section 7). Host only: the
+# STM32F405 flight image instantiates its loops in its own -Os unit.
 if(NOT CMAKE_CROSSCOMPILING)
   target_compile_definitions(fc_core PUBLIC FC_EXTERN_CORE_INSTANTIATIONS=1)
 endif()

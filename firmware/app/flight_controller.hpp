@@ -191,10 +191,7 @@ class FlightController {
 
 #include "firmware/app/flight_controller_impl.hpp"
 
-// Host builds compile this template once per scalar, in fc_core (firmware/core_instantiations.cpp),
-// and every unit that links fc_core uses that copy (FC_EXTERN_CORE_INSTANTIATIONS, set by fc_core
-// for its users) instead of instantiating its own: docs/reliability.md section 7. Not on the
-// STM32F405, whose flight image instantiates the loops in its own -Os unit.
+// Compiled once in fc_core (core_instantiations.cpp; why: firmware/CMakeLists.txt).
 #if defined(FC_EXTERN_CORE_INSTANTIATIONS)
 namespace fc {
 extern template class FlightController<float>;
