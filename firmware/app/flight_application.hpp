@@ -9,13 +9,14 @@
 //   The split schedule (the STM32F405 image: attitude side in a 1 kHz interrupt, position loop
 //   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
 //     1 kHz: update_modes(inputs) -> start_flight() when the output says start_flight (the
-//            caller first lets a running position_tick() finish) -> on every
-//            position_divider-th closed-loop tick hand (flight tick, state, reference) to the
-//            position side -> attitude_tick(flight tick, state, output);
-//     deferred: position_tick(flight tick, state, reference).
-//   Run in that order on one thread it gives tick()'s rotor commands bit for bit when the
-//   controller does not average the velocity over the position period (that mean lives in
-//   tick(); the split hands the tick's own sample over), tested in flight_application_split_test.cpp.
+//            caller first lets a running position_tick() finish) -> on every closed-loop
+//            tick prepare_position_state(), and on every position_divider-th one hand
+//            (flight tick, the state it prepared, reference) to the position side ->
+//            attitude_tick(flight tick, state, output);
+//     deferred: position_tick(flight tick, position state, reference).
+//   Run in that order on one thread it gives tick()'s rotor commands bit for bit, the velocity
+//   mean over the position period included (FlightControllerConfig::flight()), tested in
+//   flight_application_split_test.cpp.
 //
 // The authority numbers of the mode machine (tilt, lift limits, vehicle model) are copied
 // from the controller's configuration, so the admission check judges the limits the
@@ -91,6 +92,12 @@ class FlightApplication {
       default:
         return mode.rotor_command;
     }
+  }
+  /// The 1 kHz side's share of the position loop's input, on every closed-loop tick before
+  /// the hand-over: `position_state` is null, or on a position tick a copy of `state` that
+  /// becomes the state to hand over (FlightController::prepare_position_state).
+  void prepare_position_state(const VehicleState<T>& state, VehicleState<T>* position_state) {
+    controller_.prepare_position_state(state, position_state);
   }
   /// The deferred side: the position loop for flight tick `flight_tick` (a multiple of the
   /// position divider) on that tick's state and reference.

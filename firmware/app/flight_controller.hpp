@@ -61,6 +61,15 @@ struct ThrustAccelerationWindow {
   bool valid = false;
 };
 
+/// The velocity gate of the position loop's jump gates as the 1 kHz side's velocity mean needs
+/// it: a sample is within it when each axis is within `bound_m_s` of the last accepted velocity.
+template <typename T>
+struct VelocityGate {
+  Vec3<T> accepted_velocity_m_s = Vec3<T>::Zero();
+  T bound_m_s = T(0);  ///< max_velocity_jump_m_s widened by the periods since the last acceptance
+  bool armed = false;  ///< false: the gate is off or has accepted nothing yet (everything passes)
+};
+
 /// Fields are written by exactly one loop each (marked), so the two interrupts of the
 /// flight image never write the same word.
 template <typename T>
@@ -82,8 +91,8 @@ struct FlightControllerStatus {
   std::uint32_t rejected_position_samples = 0;  ///< non-finite or implausible state or reference.
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
   std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
+  // --- written by the attitude loop (the 1 kHz side)
   std::uint32_t velocity_samples_left_out_of_mean = 0;  ///< intermediate samples beyond the velocity gate.
-  // --- written by the attitude loop
   Vec3<T> attitude_disturbance_estimate_rad_s2 = Vec3<T>::Zero();
   Vec3<T> attitude_reference_rad = Vec3<T>::Zero();  ///< (phi_E, theta_E, psi_E) before the filter.
   Vec3<T> attitude_command_rad = Vec3<T>::Zero();    ///< after the command filter.
@@ -108,11 +117,15 @@ class FlightController {
 
   /// The 200 Hz position loop, run for 1 kHz tick index `tick`; publishes the setpoint.
   void position_tick(std::uint64_t tick, const VehicleState<T>& state, const PositionReference<T>& reference);
-  /// Adds a plausible sample's velocity to the period's mean; false if it was left out.
-  /// tick() calls it (config average_velocity_over_position_period). The two-interrupt
-  /// flight image does not yet: there the mean would have to be handed from the 1 kHz
-  /// interrupt to the position loop like the setpoint, not shared.
-  bool accumulate_velocity(const VehicleState<T>& state);
+  /// The 1 kHz side's share of the position loop's input; call it on every closed-loop tick
+  /// before any position_tick() of that tick. With config average_velocity_over_position_period
+  /// it adds the sample's velocity to the period's mean and, on a position tick
+  /// (`position_state` not null, holding a copy of `state`), puts the period's mean velocity
+  /// into *position_state and starts the next period; a sample left out of the mean leaves
+  /// *position_state as it came, so the loop's own checks reject and count it. Without the
+  /// mean it does nothing. tick() calls it; the two-interrupt image calls it in its 1 kHz
+  /// interrupt and hands *position_state to the position loop with the reference.
+  void prepare_position_state(const VehicleState<T>& state, VehicleState<T>* position_state);
   /// The 1 kHz attitude loop, run for tick index `tick` with the newest setpoint.
   RotorCommand<T> attitude_tick(std::uint64_t tick, const VehicleState<T>& state, T yaw_reference_rad);
   /// One 1 kHz tick of the attitude loop alone, on `setpoint` instead of the position loop's
@@ -151,11 +164,16 @@ class FlightController {
   RotorMixer<T> mixer_{};
 
   bool position_sample_plausible(const Vec3<T>& position, const Vec3<T>& velocity);
-  /// The velocity gate alone: within max_velocity_jump_m_s of the last accepted sample,
-  /// widened by the periods since it accepted (true while the gate is off or not armed).
-  bool velocity_within_gate(const Vec3<T>& velocity) const;
+  /// What the velocity gate is now (position side), for velocity_within_gate() and for the
+  /// 1 kHz side's copy.
+  VelocityGate<T> current_velocity_gate() const;
+  /// Adds a plausible sample's velocity to the period's mean; false if it was left out.
+  bool accumulate_velocity(const VehicleState<T>& state);
 
   LatestValue<AttitudeSetpoint<T>> setpoint_{};
+  /// The position loop owns the gate; the 1 kHz side's velocity mean reads this copy, which
+  /// position_tick() publishes whenever the gate changes (the 1 kHz interrupt preempts it).
+  LatestValue<VelocityGate<T>> velocity_gate_{};
   // Flight configuration state (each unused by paper()).
   LatestValue<ThrustAccelerationWindow<T>> thrust_window_{};
   Vec3<T> thrust_accel_sum_{Vec3<T>::Zero()};

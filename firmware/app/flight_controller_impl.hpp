@@ -61,6 +61,16 @@ bool plausible_state(const VehicleState<T>& s) {
   }
   return plausible_attitude(s);
 }
+/// Within max_velocity_jump_m_s of the last accepted sample, widened by the periods since it
+/// accepted (true while the gate is off or not armed).
+template <typename T>
+bool velocity_within_gate(const Vec3<T>& velocity, const VelocityGate<T>& gate) {
+  if (!gate.armed) return true;
+  for (int i = 0; i < 3; ++i) {
+    if (!(math::abs(velocity[i] - gate.accepted_velocity_m_s[i]) <= gate.bound_m_s)) return false;
+  }
+  return true;
+}
 }  // namespace detail
 
 template <typename T>
@@ -161,6 +171,7 @@ void FlightController<T>::reset() {
   has_fused_attitude_error_ = false;
   velocity_sum_m_s_.setZero();
   velocity_samples_ = 0;
+  velocity_gate_.reset();
   ppc_law_.reset();
 }
 
@@ -168,35 +179,36 @@ template <typename T>
 RotorCommand<T> FlightController<T>::tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
   const std::uint64_t k = tick_count_++;
   status_.tick_count = tick_count_;
-  if (!config_.average_velocity_over_position_period) {
-    if (k % static_cast<std::uint64_t>(config_.position_divider) == 0) position_tick(k, state, reference);
+  if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
+    prepare_position_state(state, nullptr);
     return attitude_tick(k, state, reference.yaw_rad);
   }
-  const bool averaged = accumulate_velocity(state);
-  if (k % static_cast<std::uint64_t>(config_.position_divider) == 0) {
-    // A sample that did not enter the mean goes to the position loop as it came, so the
-    // loop's own checks reject and count it; the mean never launders a bad sample.
-    if (averaged) {
-      VehicleState<T> mean_state = state;
-      const Vec3<T> mean_velocity = velocity_sum_m_s_ / static_cast<T>(velocity_samples_);
-      for (std::size_t i = 0; i < 3; ++i) mean_state.velocity_m_s[i] = mean_velocity[static_cast<int>(i)];
-      position_tick(k, mean_state, reference);
-    } else {
-      position_tick(k, state, reference);
-    }
-    velocity_sum_m_s_.setZero();
-    velocity_samples_ = 0;
-  }
+  VehicleState<T> position_state = state;
+  prepare_position_state(state, &position_state);
+  position_tick(k, position_state, reference);
   return attitude_tick(k, state, reference.yaw_rad);
+}
+
+template <typename T>
+void FlightController<T>::prepare_position_state(const VehicleState<T>& state, VehicleState<T>* position_state) {
+  if (!config_.average_velocity_over_position_period) return;
+  const bool averaged = accumulate_velocity(state);
+  if (position_state == nullptr) return;
+  if (averaged) {
+    const Vec3<T> mean_velocity = velocity_sum_m_s_ / static_cast<T>(velocity_samples_);
+    for (std::size_t i = 0; i < 3; ++i) position_state->velocity_m_s[i] = mean_velocity[static_cast<int>(i)];
+  }
+  velocity_sum_m_s_.setZero();
+  velocity_samples_ = 0;
 }
 
 template <typename T>
 bool FlightController<T>::accumulate_velocity(const VehicleState<T>& state) {
   if (!detail::plausible_state(state)) return false;
-  const Vec3<T> velocity = detail::to_vec3(state.velocity_m_s);
   // The position loop's own velocity gate: an intermediate glitch is left out of the mean,
   // not divided into it.
-  if (!velocity_within_gate(velocity)) {
+  const Vec3<T> velocity = detail::to_vec3(state.velocity_m_s);
+  if (!detail::velocity_within_gate(velocity, velocity_gate_.read())) {
     ++status_.velocity_samples_left_out_of_mean;
     return false;
   }
@@ -206,13 +218,13 @@ bool FlightController<T>::accumulate_velocity(const VehicleState<T>& state) {
 }
 
 template <typename T>
-bool FlightController<T>::velocity_within_gate(const Vec3<T>& velocity) const {
-  if (!gate_armed_ || !(config_.max_velocity_jump_m_s > T(0))) return true;
-  const T bound = static_cast<T>(gate_consecutive_rejections_ + 1) * config_.max_velocity_jump_m_s;
-  for (int i = 0; i < 3; ++i) {
-    if (!(math::abs(velocity[i] - gate_velocity_[i]) <= bound)) return false;
-  }
-  return true;
+VelocityGate<T> FlightController<T>::current_velocity_gate() const {
+  VelocityGate<T> g;
+  if (!gate_armed_ || !(config_.max_velocity_jump_m_s > T(0))) return g;
+  g.armed = true;
+  g.accepted_velocity_m_s = gate_velocity_;
+  g.bound_m_s = static_cast<T>(gate_consecutive_rejections_ + 1) * config_.max_velocity_jump_m_s;
+  return g;
 }
 
 template <typename T>
@@ -312,7 +324,7 @@ bool FlightController<T>::position_sample_plausible(const Vec3<T>& position, con
     // dropouts widen what physics allows).
     const T periods = static_cast<T>(gate_consecutive_rejections_ + 1);
     const Vec3<T> predicted = gate_position_ + (periods * dt) * gate_velocity_;
-    if (!velocity_within_gate(velocity)) plausible = false;
+    if (!detail::velocity_within_gate(velocity, current_velocity_gate())) plausible = false;
     for (int i = 0; i < 3; ++i) {
       if (config_.max_position_jump_m > T(0) &&
           !(math::abs(position[i] - predicted[i]) <= periods * config_.max_position_jump_m)) {
@@ -320,7 +332,10 @@ bool FlightController<T>::position_sample_plausible(const Vec3<T>& position, con
       }
     }
   }
-  if (!plausible && ++gate_consecutive_rejections_ < config_.gate_accept_after) return false;
+  if (!plausible && ++gate_consecutive_rejections_ < config_.gate_accept_after) {
+    velocity_gate_.publish(current_velocity_gate());  // widened by one more period
+    return false;
+  }
   if (!plausible) {
     // The new level persisted: a real change (a kick), not a glitch. The observers
     // re-anchor on it instead of reading the jump as a disturbance.
@@ -332,6 +347,7 @@ bool FlightController<T>::position_sample_plausible(const Vec3<T>& position, con
   gate_position_ = position;
   gate_velocity_ = velocity;
   gate_armed_ = true;
+  velocity_gate_.publish(current_velocity_gate());
   return true;
 }
 

@@ -1,6 +1,7 @@
 // FlightApplication's split schedule (the flight image's two interrupts) against tick() (fc_node's
 // single thread): run in order on one thread, the two give the same rotor commands bit for bit,
-// over a whole commanded flight (arm, takeoff, hover, a helix, land) and a state outage; and the
+// over a whole commanded flight (arm, takeoff, hover, a helix, land) and a state outage, in the
+// paper's configuration and in flight() with its velocity mean over a noisy velocity; and the
 // split side starts a flight exactly when the mode machine says so.
 #include <gtest/gtest.h>
 
@@ -30,6 +31,13 @@ struct SplitRun {
   std::uint64_t divider = 5;
   std::uint64_t mismatches = 0;
   std::uint64_t closed_loop_ticks = 0;
+  /// Measurement noise on the velocity both sides are given (a +-2 cm/s alternation and a
+  /// 1 m/s glitch every 777 ms), so the period's mean differs from the tick's own sample and
+  /// the gate leaves samples out of it.
+  bool noisy_velocity = false;
+  /// The split side hands the tick's own sample over, as the image did before it averaged
+  /// (shows the comparison sees the mean).
+  bool split_skips_mean = false;
 
   explicit SplitRun(const FlightControllerConfig<T>& config) {
     EXPECT_EQ(single->configure(config, FlightModeConfig<T>{}, {}), FlightApplication<T>::ConfigureResult::kOk);
@@ -45,6 +53,11 @@ struct SplitRun {
     in.has_state = true;
     in.state_time_us = state_time_us;
     in.state = state;
+    if (noisy_velocity) {
+      const std::uint64_t ms = now_us / 1000;
+      in.state.velocity_m_s[0] += ms % 2 == 0 ? T(0.02) : T(-0.02);
+      if (ms % 777 == 0) in.state.velocity_m_s[1] += T(1);
+    }
     in.has_link = true;
     in.link_time_us = now_us;
     in.health = healthy();
@@ -55,8 +68,14 @@ struct SplitRun {
       split->start_flight();
       flight_tick = 0;
     }
-    if (mode.drive == RotorDrive::kClosedLoop && flight_tick % divider == 0U) {
-      split->position_tick(flight_tick, in.state, mode.reference);
+    if (mode.drive == RotorDrive::kClosedLoop) {
+      if (flight_tick % divider == 0U) {
+        VehicleState<T> position_state = in.state;
+        if (!split_skips_mean) split->prepare_position_state(in.state, &position_state);
+        split->position_tick(flight_tick, position_state, mode.reference);
+      } else if (!split_skips_mean) {
+        split->prepare_position_state(in.state, nullptr);
+      }
     }
     const RotorCommand<T> b = split->attitude_tick(flight_tick, in.state, mode);
     if (mode.drive == RotorDrive::kClosedLoop) {
@@ -87,8 +106,9 @@ struct SplitRun {
 };
 
 template <typename T>
-void fly_and_compare(const FlightControllerConfig<T>& config) {
+void fly_and_compare(const FlightControllerConfig<T>& config, bool noisy_velocity = false) {
   SplitRun<T> r(config);
+  r.noisy_velocity = noisy_velocity;
   r.run(100);
   ASSERT_EQ(r.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
   ASSERT_EQ(r.tick(takeoff_to(T(1))).command_result, CommandResult::kAccepted);
@@ -121,12 +141,46 @@ void fly_and_compare(const FlightControllerConfig<T>& config) {
 
 TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitDouble) { fly_and_compare(FlightControllerConfig<double>::paper()); }
 
-TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFloatImageConfiguration) {
-  // The flight image's configuration (firmware/app/stm32f405/flight_loops.cpp).
+TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFloatPaperGainsFeasibleEnvelope) {
+  // What the flight image flew before it flew flight(): the paper's gains, the feasible rates.
   FlightControllerConfig<float> c = FlightControllerConfig<float>::paper();
   c.position_law = PositionLawKind::kPpcNdicHdo;
   c.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
   fly_and_compare(c);
+}
+
+TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFlightConfigurationWithTheVelocityMean) {
+  // The flight image's configuration (firmware/app/stm32f405/flight_loops.cpp,
+  // flight_image_configuration(): flight(), PPC+NDIC+HDO): the 1 kHz side builds the period's
+  // velocity mean, gated by the position loop's published gate.
+  FlightControllerConfig<float> c = FlightControllerConfig<float>::flight();
+  ASSERT_TRUE(c.average_velocity_over_position_period);
+  fly_and_compare(c, true);
+}
+
+TEST(FlightApplicationSplit, TheVelocityMeanReachesThePositionLoopAndTheGateLeavesGlitchesOut) {
+  SplitRun<float> r(FlightControllerConfig<float>::flight());
+  r.noisy_velocity = true;
+  r.run(100);
+  ASSERT_EQ(r.tick(command<float>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(r.tick(takeoff_to(1.0F)).command_result, CommandResult::kAccepted);
+  r.run(5000);
+  EXPECT_EQ(r.mismatches, 0U);
+  // Each glitch beyond the 0.3 m/s gate off a position tick is left out on both sides alike.
+  const std::uint32_t left_out = r.single->controller().status().velocity_samples_left_out_of_mean;
+  EXPECT_GE(left_out, 4U);
+  EXPECT_EQ(r.split->controller().status().velocity_samples_left_out_of_mean, left_out);
+
+  // Handing the tick's own sample over instead of the mean flies differently.
+  SplitRun<float> raw(FlightControllerConfig<float>::flight());
+  raw.noisy_velocity = true;
+  raw.split_skips_mean = true;
+  raw.run(100);
+  ASSERT_EQ(raw.tick(command<float>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  ASSERT_EQ(raw.tick(takeoff_to(1.0F)).command_result, CommandResult::kAccepted);
+  raw.run(5000);
+  EXPECT_GT(raw.mismatches, 1000U);
+  EXPECT_EQ(raw.split->controller().status().velocity_samples_left_out_of_mean, 0U);
 }
 
 TEST(FlightApplicationSplit, AttitudeSideGivesTheMachinesCommandOutsideTheClosedLoop) {
