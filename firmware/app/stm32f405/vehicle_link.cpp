@@ -23,6 +23,19 @@ constexpr protocol::RawCommandScaling kScaling{fc::VehicleModel<float>::paper_no
 std::uint8_t g_transfer_id = 0;
 std::uint8_t g_arming_status_transfer_id = 0;  ///< its own: DroneCAN counts per data type and node
 
+/// Queues one encoded status frame into a bxCAN1 mailbox (never blocks). DroneCAN: the
+/// transfer ID advances once per transfer that went out, so only a queued frame advances it.
+bool queue_counted(const protocol::CanFrame& frame, std::uint8_t& transfer_id, std::uint32_t& sent,
+                   std::uint32_t& not_sent) {
+  if (!hal::can1().try_send(frame)) {
+    ++not_sent;
+    return false;
+  }
+  transfer_id = protocol::next_transfer_id(transfer_id);
+  ++sent;
+  return true;
+}
+
 }  // namespace
 
 void drain_vehicle_link() {
@@ -62,26 +75,15 @@ bool send_rotor_command(const fc::RotorCommand<float>& command) {
 bool send_node_status(const protocol::NodeStatusMessage& status) {
   VehicleLinkCounters& counters = vehicle_link_counters_for_update();
   std::uint8_t& transfer_id = node_status_transfer_id();
-  if (!hal::can1().try_send(protocol::encode_node_status(status, transfer_id, protocol::kFlightControllerNodeId))) {
-    ++counters.node_status_not_sent;
-    return false;
-  }
-  transfer_id = protocol::next_transfer_id(transfer_id);
-  ++counters.node_status_sent;
-  return true;
+  return queue_counted(protocol::encode_node_status(status, transfer_id, protocol::kFlightControllerNodeId), transfer_id,
+                       counters.node_status_sent, counters.node_status_not_sent);
 }
 
 bool send_arming_status(std::uint8_t status) {
   VehicleLinkCounters& counters = vehicle_link_counters_for_update();
-  const protocol::CanFrame frame =
-      protocol::encode_arming_status(status, g_arming_status_transfer_id, protocol::kFlightControllerNodeId);
-  if (!hal::can1().try_send(frame)) {
-    ++counters.arming_status_not_sent;
-    return false;
-  }
-  g_arming_status_transfer_id = protocol::next_transfer_id(g_arming_status_transfer_id);
-  ++counters.arming_status_sent;
-  return true;
+  return queue_counted(
+      protocol::encode_arming_status(status, g_arming_status_transfer_id, protocol::kFlightControllerNodeId),
+      g_arming_status_transfer_id, counters.arming_status_sent, counters.arming_status_not_sent);
 }
 
 BoardHealthFacts board_health_facts() { return health_facts_of(g_flight_status.boot); }
