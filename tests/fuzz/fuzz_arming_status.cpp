@@ -1,7 +1,7 @@
 // uavcan.equipment.safety.ArmingStatus (firmware/protocol/arming_status.hpp), both directions.
 //
-// Input: a frame as received (flags, id, dlc, 8 data bytes), the source node the listener
-// asks for, then a status, transfer ID and node for the encoder.
+// Input: a frame as received (flags, id, dlc, 8 data bytes: fuzz_can_frame.hpp), the
+// source node the listener asks for, then a status, transfer ID and node for the encoder.
 // Invariants:
 //   decode: a refused frame leaves the output untouched; kNotExtended iff the frame is
 //           11-bit; accepted -> extended, 29-bit message ID of data type 1100 from the node
@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "firmware/protocol/arming_status.hpp"
+#include "tests/fuzz/fuzz_can_frame.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 namespace {
@@ -57,13 +58,8 @@ void check_encode(std::uint8_t status, std::uint8_t transfer_id, std::uint8_t no
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fc::fuzz::FuzzInput in(data, size);
-  CanFrame frame;
   const std::uint8_t flags = in.take<std::uint8_t>();
-  frame.extended = (flags & 1U) == 0;
-  frame.id = in.take<std::uint32_t>();
-  if ((flags & 2U) == 0) frame.id &= 0x1FFFFFFFU;  // mostly 29-bit ids, sometimes not
-  frame.dlc = static_cast<std::uint8_t>(in.take<std::uint8_t>() % 9);
-  for (auto& b : frame.data) b = in.take<std::uint8_t>();
+  const CanFrame frame = fc::fuzz::take_can_frame(in, flags);
   const std::uint8_t source_asked = (flags & 4U) != 0 ? static_cast<std::uint8_t>(in.take<std::uint8_t>() & 0x7FU) : 0;
   check_decode(frame, source_asked);
 

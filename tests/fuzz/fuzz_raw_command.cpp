@@ -1,7 +1,8 @@
 // RawCommand (firmware/protocol/raw_command.hpp), both directions.
 //
-// Input: a frame as received (flags, id, dlc, 8 data bytes), the plant's scaling (any
-// float bit pattern), then four rotor speeds and a scaling for the encoder (any class).
+// Input: a frame as received (flags, id, dlc, 8 data bytes: fuzz_can_frame.hpp), the
+// plant's scaling (any float bit pattern), then four rotor speeds and a scaling for the
+// encoder (any class).
 // Invariants:
 //   decode: ok() iff status kOk; not ok -> every speed 0; ok -> every speed finite and in
 //           [0, max_rotor_speed_rad_s], negative_count = the number of negative raw codes,
@@ -13,6 +14,7 @@
 #include <cstdint>
 
 #include "firmware/protocol/raw_command.hpp"
+#include "tests/fuzz/fuzz_can_frame.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 namespace {
@@ -102,13 +104,8 @@ void check_encode(const fc::RotorCommand<float>& cmd, const RawCommandScaling& s
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fc::fuzz::FuzzInput in(data, size);
-  CanFrame frame;
   const std::uint8_t flags = in.take<std::uint8_t>();
-  frame.extended = (flags & 1U) == 0;
-  frame.id = in.take<std::uint32_t>();
-  if ((flags & 2U) == 0) frame.id &= 0x1FFFFFFFU;  // mostly 29-bit ids, sometimes not
-  frame.dlc = static_cast<std::uint8_t>(in.take<std::uint8_t>() % 9);
-  for (auto& b : frame.data) b = in.take<std::uint8_t>();
+  const CanFrame frame = fc::fuzz::take_can_frame(in, flags);
   RawCommandScaling decode_scaling;
   if ((flags & 4U) != 0) decode_scaling.max_rotor_speed_rad_s = fc::fuzz::take_scalar<float>(in, 500.0F);
   check_decode(frame, decode_scaling);

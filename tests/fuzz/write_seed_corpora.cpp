@@ -36,10 +36,12 @@
 #include "hal/linux/command_line.hpp"
 #include "sil/experiment/scenario_options.hpp"
 #include "tests/fuzz/frame_stream.hpp"
+#include "tests/fuzz/fuzz_can_frame.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 using namespace fc::protocol;
+using fc::fuzz::append_can_frame;
 using fc::fuzz::append_record;
 
 class CorpusWriter {
@@ -107,9 +109,7 @@ void raw_command_corpus(const fs::path& root) {
       const CanFrame f = encode_raw_command(cmd, RawCommandScaling{}, tid++, kFlightControllerNodeId);
       std::string s;
       s.push_back(static_cast<char>(flags));
-      put(s, f.id);
-      s.push_back(static_cast<char>(f.dlc));
-      s.append(reinterpret_cast<const char*>(f.data.data()), 8);
+      append_can_frame(s, f);
       if ((flags & 4U) != 0) put_raw_float(s, flags == 12 && sp[0] == 0 ? 1e-36F : 400.0F);
       for (float v : sp) put_raw_float(s, v);
       if ((flags & 8U) != 0) put_raw_float(s, 500.0F);
@@ -128,9 +128,7 @@ void arming_status_corpus(const fs::path& root) {
       const CanFrame f = encode_arming_status(status, tid++, kFlightControllerNodeId);
       std::string s;
       s.push_back(static_cast<char>(flags));
-      put(s, f.id);
-      s.push_back(static_cast<char>(f.dlc));
-      s.append(reinterpret_cast<const char*>(f.data.data()), 8);
+      append_can_frame(s, f);
       if ((flags & 4U) != 0) s.push_back(static_cast<char>(kFlightControllerNodeId));
       s.push_back(static_cast<char>(status));
       s.push_back(static_cast<char>(tid));
