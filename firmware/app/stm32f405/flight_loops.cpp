@@ -126,14 +126,19 @@ void publish_arming_status(std::uint64_t now_us) {
   ++g_flight_tick;
   const bool position_due = g_position_phase == 0U;
   g_position_phase = g_position_phase + 1U == g_position_divider ? 0U : g_position_phase + 1U;
-  if (mode.drive == RotorDrive::kClosedLoop && position_due) {
-    if (timer.deferred_busy()) ++st.position_overruns;
-    PositionRequest& request = g_position_request.back();
-    request.flight_tick = k;
-    request.state = state;
-    request.reference = mode.reference;
-    g_position_request.publish_back();
-    timer.request_deferred();
+  if (mode.drive == RotorDrive::kClosedLoop) {
+    if (!position_due) {
+      g_app.get().prepare_position_state(state, nullptr);
+    } else {
+      if (timer.deferred_busy()) ++st.position_overruns;
+      PositionRequest& request = g_position_request.back();
+      request.flight_tick = k;
+      request.state = state;
+      g_app.get().prepare_position_state(state, &request.state);  // the period's velocity mean
+      request.reference = mode.reference;
+      g_position_request.publish_back();
+      timer.request_deferred();
+    }
   }
   ++st.attitude_runs;
   return g_app.get().attitude_tick(k, state, mode);
@@ -151,17 +156,17 @@ bool loops_alive(const FlightModeOutput<float>& mode) {
 
 FlightImageStatus g_flight_status;
 
-void apply_flight_configuration(FlightControllerConfig<float>& config) {
+FlightControllerConfig<float> flight_image_configuration() {
+  FlightControllerConfig<float> config = FlightControllerConfig<float>::flight();
   config.position_law = PositionLawKind::kPpcNdicHdo;
-  config.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
+  return config;
 }
 
 FlightApplication<float>::ConfigureResult prepare_flight_loops() {
   FlightApplication<float>& app = g_app.construct();
   // The configurations (several hundred bytes each) are built in static storage, not on the
   // start-up stack: the static stack bound stacks every interrupt level on top of it.
-  FlightControllerConfig<float>& config = g_config.construct();
-  apply_flight_configuration(config);
+  const FlightControllerConfig<float>& config = g_config.construct_from(flight_image_configuration);
   const auto result = app.configure(config, kModeConfig, g_reference_shapes.construct());
   g_position_divider = static_cast<std::uint32_t>(config.position_divider);
   g_configured = result == FlightApplication<float>::ConfigureResult::kOk;

@@ -24,13 +24,15 @@
 
 namespace fc::app {
 
-/// Sets the flight image's configuration on a default-constructed one (built in place by
-/// prepare_flight_loops(), not on the stack): PPC+NDIC+HDO, the paper's gains, the feasible
-/// decay rates.
-void apply_flight_configuration(FlightControllerConfig<float>& config);
+/// The flight image's controller configuration: PPC+NDIC+HDO in the flight configuration
+/// (FlightControllerConfig::flight(), docs/derivation.md section 21: the barrier-gain law,
+/// the HDO's constant mode, the measured rates, the jump gates, the velocity mean over the
+/// position period, the feasible decay rates). Returned by value so that
+/// prepare_flight_loops() builds it in place in static storage, not on the start-up stack.
+FlightControllerConfig<float> flight_image_configuration();
 
 /// Constructs and configures the flight application (in .ccm_bss): the controller with
-/// apply_flight_configuration(), the mode machine with FlightModeConfig's defaults
+/// flight_image_configuration(), the mode machine with FlightModeConfig's defaults
 /// (docs/flight-modes.md) and the guidance's reference shapes. Thread mode, before the tick.
 FlightApplication<float>::ConfigureResult prepare_flight_loops();
 

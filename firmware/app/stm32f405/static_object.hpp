@@ -20,6 +20,12 @@ class StaticObject {
   T& construct(Args&&... args) {
     return *::new (static_cast<void*>(storage_)) T(std::forward<Args>(args)...);
   }
+  /// Constructs the object from what `make()` returns: C++17's guaranteed elision builds the
+  /// returned value in the storage itself, with no temporary on the caller's stack.
+  template <typename Factory>
+  T& construct_from(Factory&& make) {
+    return *::new (static_cast<void*>(storage_)) T(make());
+  }
   T& get() { return *std::launder(reinterpret_cast<T*>(storage_)); }
   const T& get() const { return *std::launder(reinterpret_cast<const T*>(storage_)); }
 
