@@ -411,6 +411,10 @@ class PlantNode {
   // This tick's sensor frames: the state, or (estimator) the pose fix if one is delivered
   // now (not again on a retransmission) and the IMU sample.
   void publish_tick(bool first_of_tick) {
+    // The signal is read once per tick, at its first send: a retransmission carries the same
+    // sample, so a SIGUSR1 landing between a tick's sends takes effect on the next tick (the
+    // toggle tick recorded is then the first tick whose samples are all faulty).
+    if (first_of_tick) signal_toggles_this_tick_ = g_sensor_fault_toggles;
     if (!on_estimate()) {
       publish(sensed(vehicle_.measure()));
       return;
@@ -492,7 +496,7 @@ class PlantNode {
   // The signalled fault (SIGUSR1 toggles it) on this tick, its toggles recorded (with the
   // last pose sent before each one).
   bool signalled_fault_now() {
-    const bool signalled_fault = (g_sensor_fault_toggles % 2) == 1;
+    const bool signalled_fault = (signal_toggles_this_tick_ % 2) == 1;
     if (signalled_fault != sensor_fault_on_) {
       sensor_fault_on_ = signalled_fault;
       if (fault_toggle_count_ < fault_toggle_ticks_.size()) {
@@ -740,6 +744,7 @@ class PlantNode {
   std::uint64_t state_retransmissions_ = 0;
   bool held_ = true, ever_commanded_ = false, esc_stopped_ = false;
   bool sensor_fault_on_ = false;
+  std::sig_atomic_t signal_toggles_this_tick_ = 0;  ///< g_sensor_fault_toggles at this tick's first send
   std::array<std::uint64_t, 16> fault_toggle_ticks_{};  ///< plant ticks at which the signalled fault toggled
   std::size_t fault_toggle_count_ = 0;
   std::array<std::uint64_t, 16> last_pose_before_toggle_ticks_{};  ///< the last pose sent before each toggle
