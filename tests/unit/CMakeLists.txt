@@ -116,9 +116,11 @@ target_include_directories(parameter_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(parameter_tests)
 # fc_node's parameters off the bus and the ground tool's side of the services
 # (tests/sil/test_parameters.sh flies them over vcan); its commanded program with the ESCs;
-# its lockstep clock and both programs' reaction to a restarted plant.
+# its lockstep clock and both programs' reaction to a restarted plant; its command line's
+# configuration defaults.
 add_executable(fc_node_parameter_tests fc_node_parameters_test.cpp commanded_program_esc_test.cpp
-  lockstep_sample_clock_test.cpp
+  lockstep_sample_clock_test.cpp fc_node_options_test.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/app/linux/fc_node_options.cpp
   ${PROJECT_SOURCE_DIR}/sil/nodes/ground_station_params.cpp)
 target_link_libraries(fc_node_parameter_tests PRIVATE fc_core fc_protocol hal_linux GTest::gtest_main fc_warnings)
 target_include_directories(fc_node_parameter_tests PRIVATE ${PROJECT_SOURCE_DIR})

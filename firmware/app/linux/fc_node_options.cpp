@@ -16,6 +16,8 @@ void print_fc_node_usage() {
             "      ground station (node 100) command; NodeStatus at 1 Hz carries the mode.\n"
             "  --flight paper-experiment: the paper's experiment (arms itself after 0.5 s of state and\n"
             "      flies the paper's helix from t = 0), what ./tools/sim flies.\n"
+            "  --config: the controller's configuration; default flight (the STM32F405 image's) for\n"
+            "      --flight commanded, paper for --flight paper-experiment.\n"
             "  --state-source truth (default): the plant's state over CAN; estimator: the onboard\n"
             "      estimate from RawIMU and MocapPose (docs/estimation.md), compensating\n"
             "      --estimator-latency-ms of pose latency (default 5).\n"
@@ -30,6 +32,7 @@ void print_fc_node_usage() {
 bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
   using fc::hal::linux_host::to_long;
   long ms = 0;
+  bool config_given = false;
   const bool ok = fc::hal::linux_host::parse_sil_node_command_line(
       argc, argv, print_fc_node_usage, o, [&](std::string_view name, std::string_view v) {
         if (name == "--precision") {
@@ -42,6 +45,7 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
         } else if (name == "--config") {
           if (v != "paper" && v != "flight") return false;
           o.flight_config = v == "flight";
+          config_given = true;
         } else if (name == "--flight") {
           if (v != "commanded" && v != "paper-experiment") return false;
           o.program = v == "commanded" ? FlightProgram::kCommanded : FlightProgram::kPaperExperiment;
@@ -62,6 +66,7 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
         }
         return true;
       });
+  if (!config_given) o.flight_config = o.program == FlightProgram::kCommanded;
   if (ok && o.use_fixed && (o.program != FlightProgram::kPaperExperiment || o.state_source != StateSource::kTruth)) {
     (void)std::fprintf(stderr, "fc_node: --precision fixed flies --flight paper-experiment --state-source truth only\n");
     return false;

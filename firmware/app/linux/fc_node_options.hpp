@@ -24,7 +24,10 @@ inline const char* flight_program_name(FlightProgram p) {
 struct FcNodeOptions : fc::hal::linux_host::SilNodeOptions {
   bool use_double = false;
   bool use_fixed = false;      ///< --precision fixed: FlightController<fc::Q32> (node_scalar.hpp)
-  bool flight_config = false;  ///< --config flight: FlightControllerConfig::flight()
+  /// FlightControllerConfig::flight() (what the STM32F405 image flies), or paper(). Without
+  /// --config: flight() for --flight commanded, paper() for --flight paper-experiment (the
+  /// paper's reproduction, ./tools/sim).
+  bool flight_config = true;
   StateFormat state_format = StateFormat::kFd;
   std::uint32_t transfer_id_timeout_us = 16'000;
   FlightProgram program = FlightProgram::kCommanded;
