@@ -12,7 +12,9 @@ namespace {
 
 using Arming = ArmingStateMachine;
 
-ArmingInput fresh(std::uint64_t now_us, bool level = true) { return {now_us, true, now_us, level}; }
+ArmingInput fresh(std::uint64_t now_us, bool level = true, bool still = true) {
+  return {now_us, true, now_us, level, still};
+}
 
 TEST(ArmingStateMachine, ArmsAfterHalfASecondOfValidState) {
   Arming m;
@@ -48,6 +50,27 @@ TEST(ArmingStateMachine, RearmsOnlyAfterOneSecondOfValidLevelState) {
   while (t + 1000 < level_from + Arming::kRearmAfterUs) EXPECT_EQ(m.update(fresh(t += 1000)), ArmingState::kFailsafe);
   EXPECT_EQ(m.update(fresh(t += 1000)), ArmingState::kArmed);
   EXPECT_EQ(m.counters().rearms, 1U);
+}
+
+TEST(ArmingStateMachine, ALevelVehicleThatIsNotStillIsNotRearmed) {
+  // Rotors stopped, no torque: a falling vehicle stays level while its speed grows.
+  Arming m;
+  std::uint64_t t = 0;
+  while (m.state() != ArmingState::kArmed) m.update(fresh(t += 1000));
+  EXPECT_EQ(m.update(ArmingInput{t += 100'000, false, 0, false, false}), ArmingState::kFailsafe);
+  for (int i = 0; i < 3000; ++i) EXPECT_EQ(m.update(fresh(t += 1000, true, false)), ArmingState::kFailsafe);
+  EXPECT_EQ(m.counters().rearms, 0U);
+  // At rest again (on the ground): re-armed after the same second as the level rule's.
+  const std::uint64_t still_from = t + 1000;
+  while (t + 1000 < still_from + Arming::kRearmAfterUs) EXPECT_EQ(m.update(fresh(t += 1000)), ArmingState::kFailsafe);
+  EXPECT_EQ(m.update(fresh(t += 1000)), ArmingState::kArmed);
+}
+
+TEST(ArmingStateMachine, StillMeansEveryAxisWithinTheLimitAndFinite) {
+  EXPECT_TRUE(Arming::is_still(0.05f, -0.05f, 0.09f));
+  EXPECT_FALSE(Arming::is_still(0.0f, 0.0f, 0.5f));  // falling
+  EXPECT_FALSE(Arming::is_still(-0.2f, 0.0f, 0.0f));
+  EXPECT_FALSE(Arming::is_still(0.0f, __builtin_nanf(""), 0.0f));
 }
 
 TEST(ArmingStateMachine, NonFiniteAttitudeIsNotLevel) {

@@ -56,7 +56,9 @@ class PaperExperimentProgram {
     const ArmingState previous = arming_.state();
     const ArmingState a = arming_.update(ArmingInput{
         now_us, has_state, in.time_us,
-        ArmingStateMachine::is_level(node_scalar_to_float(s.euler_rad[0]), node_scalar_to_float(s.euler_rad[1]))});
+        ArmingStateMachine::is_level(node_scalar_to_float(s.euler_rad[0]), node_scalar_to_float(s.euler_rad[1])),
+        ArmingStateMachine::is_still(node_scalar_to_float(s.velocity_m_s[0]), node_scalar_to_float(s.velocity_m_s[1]),
+                                     node_scalar_to_float(s.velocity_m_s[2]))});
     note_arming_update(previous, a, now_us, in.time_us);
     RotorCommand<float> command{};  // stop: 0 rad/s on every rotor
     if (a == ArmingState::kArmed) {

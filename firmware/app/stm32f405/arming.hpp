@@ -3,8 +3,8 @@
 //
 //   kDisarmed --(valid state for kArmAfterUs continuously)--> kArmed
 //   kArmed    --(no valid state for more than kStateTimeoutUs)--> kFailsafe
-//   kFailsafe --(valid state AND attitude near level, both for kRearmAfterUs
-//                continuously)--> kArmed
+//   kFailsafe --(valid state AND attitude near level AND the vehicle still, all for
+//                kRearmAfterUs continuously)--> kArmed
 //
 // "Valid state" at time t: a state sample was accepted (the protocol receiver checked
 // it), all its values are finite, and it was received no more than kStateTimeoutUs
@@ -15,9 +15,10 @@
 // state the controller cannot stabilise anything, and idling rotors neither hold the
 // vehicle nor are safe to approach. Every entry into kArmed starts a new flight (the
 // controller is reset, flight time and the reference restart at 0). kFailsafe never
-// arms on its own timing alone: it wants the vehicle to report itself near level, so a
-// link that comes back while the vehicle tumbles does not hand it a controller starting
-// from a wild attitude.
+// arms on its own timing alone: it wants the vehicle to report itself near level and still,
+// so a link that comes back while the vehicle tumbles does not hand it a controller starting
+// from a wild attitude, nor while it falls with its rotors stopped (a vehicle in free fall
+// with no torque on it stays level: level alone re-armed one in a real-time SIL run).
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,7 @@ struct ArmingInput {
   bool has_state = false;          ///< a finite, accepted state sample exists
   std::uint64_t state_time_us = 0;  ///< when it was received
   bool level = false;              ///< its roll and pitch are within kLevelLimitRad
+  bool still = false;              ///< its speed is within kStillSpeedLimit_m_s on every axis
 };
 
 struct ArmingCounters {
@@ -47,11 +49,19 @@ class ArmingStateMachine {
   static constexpr std::uint64_t kRearmAfterUs = 1'000'000;
   /// 10 deg: a vehicle standing on its legs or hovering calmly.
   static constexpr float kLevelLimitRad = 0.17453293F;
+  /// The mode machine's "still" (FlightModeConfig::still_speed_m_s): a vehicle at rest.
+  static constexpr float kStillSpeedLimit_m_s = 0.1F;
 
   /// Roll and pitch [rad] near level (non-finite is not level).
   static constexpr bool is_level(float roll_rad, float pitch_rad) {
     return roll_rad >= -kLevelLimitRad && roll_rad <= kLevelLimitRad && pitch_rad >= -kLevelLimitRad &&
            pitch_rad <= kLevelLimitRad;
+  }
+
+  /// Every velocity component [m/s] within kStillSpeedLimit_m_s (non-finite is not still).
+  static constexpr bool is_still(float vx_m_s, float vy_m_s, float vz_m_s) {
+    return within(vx_m_s, kStillSpeedLimit_m_s) && within(vy_m_s, kStillSpeedLimit_m_s) &&
+           within(vz_m_s, kStillSpeedLimit_m_s);
   }
 
   /// One update; returns the state after it.
@@ -61,7 +71,7 @@ class ArmingStateMachine {
     const bool valid = in.has_state && age_us <= kStateTimeoutUs;
     if (!valid) ++counters_.invalid_updates;
     valid_run_.update(valid, in.now_us);
-    level_run_.update(valid && in.level, in.now_us);
+    level_run_.update(valid && in.level && in.still, in.now_us);
     switch (state_) {
       case ArmingState::kDisarmed:
         if (valid_run_.lasted(in.now_us, kArmAfterUs)) {
@@ -89,6 +99,8 @@ class ArmingStateMachine {
   const ArmingCounters& counters() const { return counters_; }
 
  private:
+  static constexpr bool within(float v, float limit) { return v >= -limit && v <= limit; }
+
   /// Since when a condition has held without interruption.
   struct Run {
     bool holding = false;
