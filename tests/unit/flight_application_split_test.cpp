@@ -158,27 +158,29 @@ TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFlightConfigurationWithT
   fly_and_compare(c, true);
 }
 
-TEST(FlightApplicationSplit, TheVelocityMeanReachesThePositionLoopAndTheGateLeavesGlitchesOut) {
-  SplitRun<float> r(FlightControllerConfig<float>::flight());
+/// flight() on the noisy velocity: arm, take off, 5 s of flight.
+void take_off_on_a_noisy_velocity(SplitRun<float>& r) {
   r.noisy_velocity = true;
   r.run(100);
   ASSERT_EQ(r.tick(command<float>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
   ASSERT_EQ(r.tick(takeoff_to(1.0F)).command_result, CommandResult::kAccepted);
   r.run(5000);
+}
+
+TEST(FlightApplicationSplit, TheVelocityMeanReachesThePositionLoopAndTheGateLeavesGlitchesOut) {
+  SplitRun<float> r(FlightControllerConfig<float>::flight());
+  take_off_on_a_noisy_velocity(r);
   EXPECT_EQ(r.mismatches, 0U);
-  // Each glitch beyond the 0.3 m/s gate off a position tick is left out on both sides alike.
+  // Each glitch beyond the 0.3 m/s gate off a position tick is left out on both sides alike
+  // (6 glitches in the 5.1 s, one in five on a position tick).
   const std::uint32_t left_out = r.single->controller().status().velocity_samples_left_out_of_mean;
   EXPECT_GE(left_out, 4U);
   EXPECT_EQ(r.split->controller().status().velocity_samples_left_out_of_mean, left_out);
 
   // Handing the tick's own sample over instead of the mean flies differently.
   SplitRun<float> raw(FlightControllerConfig<float>::flight());
-  raw.noisy_velocity = true;
   raw.split_skips_mean = true;
-  raw.run(100);
-  ASSERT_EQ(raw.tick(command<float>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
-  ASSERT_EQ(raw.tick(takeoff_to(1.0F)).command_result, CommandResult::kAccepted);
-  raw.run(5000);
+  take_off_on_a_noisy_velocity(raw);
   EXPECT_GT(raw.mismatches, 1000U);
   EXPECT_EQ(raw.split->controller().status().velocity_samples_left_out_of_mean, 0U);
 }
