@@ -10,10 +10,10 @@
 //   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
 //     1 kHz: update_modes(inputs) -> start_flight() when the output says start_flight (the
 //            caller first lets a running position_tick() finish) -> on every closed-loop
-//            tick prepare_position_state(), and on every position_divider-th one hand
-//            (flight tick, the state it prepared, reference) to the position side ->
-//            attitude_tick(flight tick, state, output);
-//     deferred: position_tick(flight tick, position state, reference).
+//            tick prepare_position_input(), which on every position_divider-th one fills the
+//            PositionInput to hand to the position side -> attitude_tick(flight tick, state,
+//            output);
+//     deferred: position_tick(input.flight_tick, input.state, input.reference).
 //   Run in that order on one thread it gives tick()'s rotor commands bit for bit, the velocity
 //   mean over the position period included (FlightControllerConfig::flight()), tested in
 //   flight_application_split_test.cpp.
@@ -27,6 +27,15 @@
 #include "firmware/app/flight_mode_machine.hpp"
 
 namespace fc::app {
+
+/// What the 1 kHz side hands the position loop on a position tick: the flight tick, the state
+/// the loop flies on (the period's velocity mean in flight()) and the reference.
+template <typename T>
+struct PositionInput {
+  std::uint64_t flight_tick = 0;
+  VehicleState<T> state{};
+  PositionReference<T> reference{};
+};
 
 template <typename T>
 class FlightApplication {
@@ -93,11 +102,19 @@ class FlightApplication {
         return mode.rotor_command;
     }
   }
-  /// The 1 kHz side's share of the position loop's input, on every closed-loop tick before
-  /// the hand-over: `position_state` is null, or on a position tick a copy of `state` that
-  /// becomes the state to hand over (FlightController::prepare_position_state).
-  void prepare_position_state(const VehicleState<T>& state, VehicleState<T>* position_state) {
-    controller_.prepare_position_state(state, position_state);
+  /// The 1 kHz side's share of the position loop, on every closed-loop tick before
+  /// attitude_tick(): the velocity mean (FlightController::prepare_position_state) and, on a
+  /// position tick (`input` not null), the loop's whole input written into *input.
+  void prepare_position_input(std::uint64_t flight_tick, const VehicleState<T>& state, const FlightModeOutput<T>& mode,
+                              PositionInput<T>* input) {
+    if (input == nullptr) {
+      controller_.prepare_position_state(state, nullptr);
+      return;
+    }
+    input->flight_tick = flight_tick;
+    input->state = state;
+    controller_.prepare_position_state(state, &input->state);
+    input->reference = mode.reference;
   }
   /// The deferred side: the position loop for flight tick `flight_tick` (a multiple of the
   /// position divider) on that tick's state and reference.

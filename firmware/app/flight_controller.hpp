@@ -92,7 +92,7 @@ struct FlightControllerStatus {
   std::uint32_t position_component_rejections = 0;  ///< non-finite values stopped inside HDO/ESO/inversion.
   std::uint32_t implausible_position_samples = 0;  ///< finite samples refused by the jump gates.
   // --- written by the attitude loop (the 1 kHz side)
-  std::uint32_t velocity_samples_left_out_of_mean = 0;  ///< intermediate samples beyond the velocity gate.
+  std::uint32_t velocity_samples_left_out_of_mean = 0;  ///< samples beyond the velocity gate, kept out of the period's mean (the position tick's own included).
   Vec3<T> attitude_disturbance_estimate_rad_s2 = Vec3<T>::Zero();
   Vec3<T> attitude_reference_rad = Vec3<T>::Zero();  ///< (phi_E, theta_E, psi_E) before the filter.
   Vec3<T> attitude_command_rad = Vec3<T>::Zero();    ///< after the command filter.
@@ -173,6 +173,9 @@ class FlightController {
   LatestValue<AttitudeSetpoint<T>> setpoint_{};
   /// The position loop owns the gate; the 1 kHz side's velocity mean reads this copy, which
   /// position_tick() publishes whenever the gate changes (the 1 kHz interrupt preempts it).
+  /// In the image a position run that has not finished by the next 1 kHz tick leaves that tick
+  /// on the previous period's gate: defined, not tick()'s bit for bit (a run is about 2.7 k of
+  /// the 168 k instructions of 1 ms, docs/target.md).
   LatestValue<VelocityGate<T>> velocity_gate_{};
   // Flight configuration state (each unused by paper()).
   LatestValue<ThrustAccelerationWindow<T>> thrust_window_{};

@@ -1,5 +1,5 @@
 // The mode machine flying the firmware's FlightController against the independent plant
-// (paper disturbances, perturbed parameters), in float as the image flies: arm, takeoff,
+// (paper disturbances, perturbed parameters), in float, in the paper's configuration: arm, takeoff,
 // hover within 1 cm, the helix from the hover point inside the PPC envelope, hold, kill.
 // The plant has no ground, so landing and touchdown are left to the mode machine's own tests.
 #include <gtest/gtest.h>

@@ -13,8 +13,8 @@
 #   (3) real time, the bus silent for 300 ms: the flight controller fails safe at its first
 #       check past the 50 ms state timeout (stop command: 0 rad/s on every rotor) and the
 #       plant's ESCs stop after 50 ms without a command and resume on the stop commands when
-#       the bus is back; the stopped vehicle falls and tumbles, so the rule (re-arm only after
-#       0.5 s of valid, level state) keeps it in failsafe.
+#       the bus is back; the stopped vehicle falls, so the rule (re-arm only after 1 s of valid,
+#       level and still state, firmware/app/stm32f405/arming.hpp) keeps it in failsafe.
 # About 2 min (two 23 s / 8 s lockstep flights at a real-time factor near 0.6, one 8 s real-time one).
 # Env: FC_SIL_BUILD, FC_SIL_OUT. Last line "N passed, M failed".
 set -u -o pipefail
@@ -93,7 +93,7 @@ check("silence: the flight controller failed safe", ar.get("failsafes", 0) >= 1,
 lat, prev = ar.get("failsafe_latency_ms", -1), ar.get("failsafe_previous_check_age_ms", -1)
 check("silence: at its first check past the %.0f ms state timeout" % timeout_ms, 0 <= prev <= timeout_ms < lat,
       "previous check at state age %.1f ms, failsafe at %.1f ms" % (prev, lat))
-check("silence: stopped for good: the falling vehicle is never level with a valid state, no re-arm",
+check("silence: stopped for good: the falling vehicle is never level and still with a valid state, no re-arm",
       ar.get("final_state") == "failsafe" and ar.get("rearms") == 0 and f.get("stop_commands", 0) > 0,
       "final %s, rearms %s, stop commands %s, states rejected as invalid %s" % (ar.get("final_state"), ar.get("rearms"),
       f.get("stop_commands"), f.get("rejected", {}).get("invalid_value")))

@@ -69,13 +69,15 @@ struct SplitRun {
       flight_tick = 0;
     }
     if (mode.drive == RotorDrive::kClosedLoop) {
-      if (flight_tick % divider == 0U) {
-        VehicleState<T> position_state = in.state;
-        if (!split_skips_mean) split->prepare_position_state(in.state, &position_state);
-        split->position_tick(flight_tick, position_state, mode.reference);
-      } else if (!split_skips_mean) {
-        split->prepare_position_state(in.state, nullptr);
+      // The image's run_rotors(): prepare_position_input() on every closed-loop tick.
+      const bool position_due = flight_tick % divider == 0U;
+      PositionInput<T> input;
+      if (split_skips_mean) {
+        input = {flight_tick, in.state, mode.reference};
+      } else {
+        split->prepare_position_input(flight_tick, in.state, mode, position_due ? &input : nullptr);
       }
+      if (position_due) split->position_tick(input.flight_tick, input.state, input.reference);
     }
     const RotorCommand<T> b = split->attitude_tick(flight_tick, in.state, mode);
     if (mode.drive == RotorDrive::kClosedLoop) {
@@ -171,11 +173,13 @@ TEST(FlightApplicationSplit, TheVelocityMeanReachesThePositionLoopAndTheGateLeav
   SplitRun<float> r(FlightControllerConfig<float>::flight());
   take_off_on_a_noisy_velocity(r);
   EXPECT_EQ(r.mismatches, 0U);
-  // Each glitch beyond the 0.3 m/s gate off a position tick is left out on both sides alike
-  // (6 glitches in the 5.1 s, one in five on a position tick).
-  const std::uint32_t left_out = r.single->controller().status().velocity_samples_left_out_of_mean;
-  EXPECT_GE(left_out, 4U);
-  EXPECT_EQ(r.split->controller().status().velocity_samples_left_out_of_mean, left_out);
+  // Each 1 m/s glitch is beyond the 0.3 m/s gate: the 6 glitches of the flight (ms 1554, 2331,
+  // 3108, 3885, 4662, 5439) are all left out of the mean, on both sides alike; the one on a
+  // position tick (ms 4662) is also refused by the position loop itself.
+  for (const auto* app : {r.single.get(), r.split.get()}) {
+    EXPECT_EQ(app->controller().status().velocity_samples_left_out_of_mean, 6U);
+    EXPECT_EQ(app->controller().status().implausible_position_samples, 1U);
+  }
 
   // Handing the tick's own sample over instead of the mean flies differently.
   SplitRun<float> raw(FlightControllerConfig<float>::flight());

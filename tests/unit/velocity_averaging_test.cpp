@@ -1,6 +1,7 @@
-// The flight configuration's decimation filter (docs/derivation.md 21.5): the position loop
+// The flight configuration's decimation filter (docs/derivation.md 21.6): the position loop
 // sees the mean velocity of its period, a glitch between position ticks is left out of the
-// mean and counted, and a bad sample at the position tick is still rejected by the loop.
+// mean and counted, the gate the mean is checked against widens with the position loop's,
+// and a bad sample at the position tick is still rejected by the loop.
 #include "firmware/app/flight_controller.hpp"
 
 #include <gtest/gtest.h>
@@ -89,6 +90,21 @@ TYPED_TEST(VelocityAveragingTest, AGlitchBetweenPositionTicksIsLeftOutAndCounted
   EXPECT_EQ(glitched.status().velocity_samples_left_out_of_mean, glitches);
   // The four clean samples of the period have the steady mean.
   EXPECT_LT(worst, 50 * double(std::numeric_limits<T>::epsilon()));
+}
+
+TYPED_TEST(VelocityAveragingTest, TheMeansGateWidensWithEachRejectionOfThePositionLoop) {
+  using T = TypeParam;
+  // A real 0.45 m/s change at tick 11, beyond the 0.3 m/s gate (position ticks 0, 5, 10, ...):
+  // ticks 11-14 are left out of the mean, and so is tick 15, whose sample the position loop
+  // then refuses (one rejection: the gate widens to 2 x 0.3 = 0.6 m/s). The 1 kHz side's copy
+  // of the gate widens with it, so ticks 16-20 enter the mean, and tick 20's mean is accepted.
+  // With the copy left at 0.3 m/s, ticks 16-20 would be left out as well (10 in all).
+  FlightController<T> fc;
+  ASSERT_EQ(fc.configure(flight_config<T>(true)), FlightController<T>::ConfigureResult::kOk);
+  for (int k = 0; k <= 10; ++k) fc.tick(at_rest_with_velocity<T>(T(kVx), T(kVy), T(kVz)), hold<T>());
+  for (int k = 11; k <= 30; ++k) fc.tick(at_rest_with_velocity<T>(T(kVx) + T(0.45), T(kVy), T(kVz)), hold<T>());
+  EXPECT_EQ(fc.status().velocity_samples_left_out_of_mean, 5U);
+  EXPECT_EQ(fc.status().implausible_position_samples, 1U);
 }
 
 TYPED_TEST(VelocityAveragingTest, ABadSampleAtThePositionTickIsRejectedNotAveragedAway) {

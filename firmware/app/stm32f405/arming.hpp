@@ -49,7 +49,7 @@ class ArmingStateMachine {
   static constexpr std::uint64_t kRearmAfterUs = 1'000'000;
   /// 10 deg: a vehicle standing on its legs or hovering calmly.
   static constexpr float kLevelLimitRad = 0.17453293F;
-  /// The mode machine's "still" (FlightModeConfig::still_speed_m_s): a vehicle at rest.
+  /// Per axis, the number of the mode machine's still_speed_m_s (which bounds the norm): at rest.
   static constexpr float kStillSpeedLimit_m_s = 0.1F;
 
   /// Roll and pitch [rad] near level (non-finite is not level).
@@ -71,7 +71,7 @@ class ArmingStateMachine {
     const bool valid = in.has_state && age_us <= kStateTimeoutUs;
     if (!valid) ++counters_.invalid_updates;
     valid_run_.update(valid, in.now_us);
-    level_run_.update(valid && in.level && in.still, in.now_us);
+    at_rest_run_.update(valid && in.level && in.still, in.now_us);
     switch (state_) {
       case ArmingState::kDisarmed:
         if (valid_run_.lasted(in.now_us, kArmAfterUs)) {
@@ -86,7 +86,7 @@ class ArmingStateMachine {
         }
         break;
       case ArmingState::kFailsafe:
-        if (level_run_.lasted(in.now_us, kRearmAfterUs)) {
+        if (at_rest_run_.lasted(in.now_us, kRearmAfterUs)) {
           state_ = ArmingState::kArmed;
           ++counters_.rearms;
         }
@@ -116,7 +116,7 @@ class ArmingStateMachine {
 
   ArmingState state_ = ArmingState::kDisarmed;
   Run valid_run_{};
-  Run level_run_{};
+  Run at_rest_run_{};
   ArmingCounters counters_{};
 };
 

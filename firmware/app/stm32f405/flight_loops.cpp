@@ -21,12 +21,8 @@ namespace {
 
 namespace hal = fc::hal::stm32f405;
 
-/// What the 1 kHz side hands the position loop: the tick's flight index, state and reference.
-struct PositionRequest {
-  std::uint64_t flight_tick = 0;
-  VehicleState<float> state{};
-  PositionReference<float> reference{};
-};
+/// What the 1 kHz side hands the position loop (FlightApplication::prepare_position_input).
+using PositionRequest = PositionInput<float>;
 
 __attribute__((section(".ccm_bss"))) StaticObject<FlightApplication<float>> g_app;
 __attribute__((section(".ccm_bss"))) StaticObject<FlightControllerConfig<float>> g_config;
@@ -127,15 +123,13 @@ void publish_arming_status(std::uint64_t now_us) {
   const bool position_due = g_position_phase == 0U;
   g_position_phase = g_position_phase + 1U == g_position_divider ? 0U : g_position_phase + 1U;
   if (mode.drive == RotorDrive::kClosedLoop) {
-    if (!position_due) {
-      g_app.get().prepare_position_state(state, nullptr);
-    } else {
+    PositionRequest* request = nullptr;
+    if (position_due) {
       if (timer.deferred_busy()) ++st.position_overruns;
-      PositionRequest& request = g_position_request.back();
-      request.flight_tick = k;
-      request.state = state;
-      g_app.get().prepare_position_state(state, &request.state);  // the period's velocity mean
-      request.reference = mode.reference;
+      request = &g_position_request.back();
+    }
+    g_app.get().prepare_position_input(k, state, mode, request);  // the velocity mean, and the input when due
+    if (request != nullptr) {
       g_position_request.publish_back();
       timer.request_deferred();
     }

@@ -21,7 +21,8 @@ class StaticObject {
     return *::new (static_cast<void*>(storage_)) T(std::forward<Args>(args)...);
   }
   /// Constructs the object from what `make()` returns: C++17's guaranteed elision builds the
-  /// returned value in the storage itself, with no temporary on the caller's stack.
+  /// returned prvalue in the storage itself. A named local that make() returns is elided only
+  /// by NRVO (GCC does it; not guaranteed): the static stack bound would show a copy.
   template <typename Factory>
   T& construct_from(Factory&& make) {
     return *::new (static_cast<void*>(storage_)) T(make());
