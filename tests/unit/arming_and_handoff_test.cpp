@@ -66,9 +66,10 @@ TEST(ArmingStateMachine, ALevelVehicleThatIsNotStillIsNotRearmed) {
   EXPECT_EQ(m.update(fresh(t += 1000)), ArmingState::kArmed);
 }
 
-TEST(ArmingStateMachine, StillMeansEveryAxisWithinTheLimitAndFinite) {
-  EXPECT_TRUE(Arming::is_still(0.05f, -0.05f, 0.09f));
-  EXPECT_FALSE(Arming::is_still(0.0f, 0.0f, 0.5f));  // falling
+TEST(ArmingStateMachine, StillMeansTheSpeedWithinTheLimitAndFinite) {
+  EXPECT_TRUE(Arming::is_still(0.05f, -0.05f, 0.05f));  // 0.087 m/s
+  EXPECT_FALSE(Arming::is_still(0.08f, 0.08f, 0.0f));   // 0.113 m/s: each axis within, the speed not
+  EXPECT_FALSE(Arming::is_still(0.0f, 0.0f, 0.5f));     // falling
   EXPECT_FALSE(Arming::is_still(-0.2f, 0.0f, 0.0f));
   EXPECT_FALSE(Arming::is_still(0.0f, __builtin_nanf(""), 0.0f));
 }

@@ -32,7 +32,7 @@ struct ArmingInput {
   bool has_state = false;          ///< a finite, accepted state sample exists
   std::uint64_t state_time_us = 0;  ///< when it was received
   bool level = false;              ///< its roll and pitch are within kLevelLimitRad
-  bool still = false;              ///< its speed is within kStillSpeedLimit_m_s on every axis
+  bool still = false;              ///< its speed is within kStillSpeedLimit_m_s
 };
 
 struct ArmingCounters {
@@ -49,7 +49,7 @@ class ArmingStateMachine {
   static constexpr std::uint64_t kRearmAfterUs = 1'000'000;
   /// 10 deg: a vehicle standing on its legs or hovering calmly.
   static constexpr float kLevelLimitRad = 0.17453293F;
-  /// Per axis, the number of the mode machine's still_speed_m_s (which bounds the norm): at rest.
+  /// The mode machine's FlightModeConfig::still_speed_m_s default: a vehicle at rest.
   static constexpr float kStillSpeedLimit_m_s = 0.1F;
 
   /// Roll and pitch [rad] near level (non-finite is not level).
@@ -58,10 +58,11 @@ class ArmingStateMachine {
            pitch_rad <= kLevelLimitRad;
   }
 
-  /// Every velocity component [m/s] within kStillSpeedLimit_m_s (non-finite is not still).
+  /// The speed [m/s] within kStillSpeedLimit_m_s, the mode machine's pre-arm rule on the
+  /// velocity's norm (compared squared; non-finite is not still).
   static constexpr bool is_still(float vx_m_s, float vy_m_s, float vz_m_s) {
-    return within(vx_m_s, kStillSpeedLimit_m_s) && within(vy_m_s, kStillSpeedLimit_m_s) &&
-           within(vz_m_s, kStillSpeedLimit_m_s);
+    const float speed_squared = vx_m_s * vx_m_s + vy_m_s * vy_m_s + vz_m_s * vz_m_s;
+    return speed_squared <= kStillSpeedLimit_m_s * kStillSpeedLimit_m_s;
   }
 
   /// One update; returns the state after it.
@@ -99,8 +100,6 @@ class ArmingStateMachine {
   const ArmingCounters& counters() const { return counters_; }
 
  private:
-  static constexpr bool within(float v, float limit) { return v >= -limit && v <= limit; }
-
   /// Since when a condition has held without interruption.
   struct Run {
     bool holding = false;
