@@ -422,7 +422,7 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
 # The timing image's stand-ins for the HAL and vehicle_link.cpp (tests/target/emulated_flight_timing.cpp):
 # the only functions it shares by name with the flight image that may differ from the flight image's.
 TIMING_STAND_INS = (
-    "fc::app::board_health_facts()", "fc::app::drain_vehicle_link()",
+    "fc::app::acknowledge_boot_faults()", "fc::app::board_health_facts()", "fc::app::drain_vehicle_link()",
     "fc::app::send_arming_status(", "fc::app::send_node_status(", "fc::app::send_rotor_command(", "fc::hal::image_main()",
     "fc::hal::stm32f405::TickTimer::", "fc::hal::stm32f405::tick_timer()", "fc::hal::stm32f405::kick_watchdog()",
     # The vector table's handlers: the timing image links start-up's weak defaults (no HAL).

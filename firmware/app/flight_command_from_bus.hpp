@@ -14,7 +14,8 @@ static_assert(protocol::kFlightCommandKindCount == kCommandKindCount);
 static_assert(static_cast<int>(CommandKind::kArm) == 1 && static_cast<int>(CommandKind::kDisarm) == 2 &&
               static_cast<int>(CommandKind::kKill) == 3 && static_cast<int>(CommandKind::kTakeoff) == 4 &&
               static_cast<int>(CommandKind::kHold) == 5 && static_cast<int>(CommandKind::kGoTo) == 6 &&
-              static_cast<int>(CommandKind::kStartReference) == 7 && static_cast<int>(CommandKind::kLand) == 8);
+              static_cast<int>(CommandKind::kStartReference) == 7 && static_cast<int>(CommandKind::kLand) == 8 &&
+              static_cast<int>(CommandKind::kAcknowledgeBootFaults) == 9);
 static_assert(protocol::kFlightCommandReferenceCount == kReferenceKindCount);
 static_assert(static_cast<int>(ReferenceKind::kPaperHelix) == 0 && static_cast<int>(ReferenceKind::kHelix) == 1 &&
               static_cast<int>(ReferenceKind::kLemniscate) == 2 && static_cast<int>(ReferenceKind::kHover) == 3 &&

@@ -61,9 +61,13 @@ enum class CommandKind : std::uint8_t {
   kGoTo,            ///< fly rest-to-rest to `position_m` (absolute), then hover there
   kStartReference,  ///< start `reference` (a guidance kind) from the hover point
   kLand,
+  /// Disarmed only: the operator has read the boot's fault record and seen its watchdog reset
+  /// (appended after kLand: the codes on the bus stay those of the earlier releases). Clears the
+  /// pre-arm refusals kFaultRecordUnread and kWatchdogResetUnacknowledged until the next fault.
+  kAcknowledgeBootFaults,
 };
 
-inline constexpr std::size_t kCommandKindCount = 9;
+inline constexpr std::size_t kCommandKindCount = 10;
 
 constexpr std::string_view command_kind_name(CommandKind kind) {
   switch (kind) {
@@ -76,6 +80,7 @@ constexpr std::string_view command_kind_name(CommandKind kind) {
     case CommandKind::kGoTo: return "goto";
     case CommandKind::kStartReference: return "start-reference";
     case CommandKind::kLand: return "land";
+    case CommandKind::kAcknowledgeBootFaults: return "acknowledge-faults";
   }
   return "unknown";
 }

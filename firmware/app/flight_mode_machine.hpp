@@ -95,6 +95,9 @@ struct FlightModeOutput {
   AttitudeSetpoint<T> attitude_setpoint{};  ///< kAttitudeHeld: roll, pitch and lift to fly
   T yaw_reference_rad = T(0);               ///< kAttitudeHeld: the yaw to hold
   bool start_flight = false;         ///< reset the controller before this tick's closed-loop run
+  /// An acknowledge-faults command was accepted this tick: the platform clears what its boot
+  /// found (the fault record, the watchdog resets), and reports HealthInputs clear from now on.
+  bool acknowledge_boot_faults = false;
   CommandResult command_result = CommandResult::kNoCommand;
 };
 
@@ -105,6 +108,7 @@ struct FlightModeCounters {
   std::array<std::uint32_t, kFlightModeCount> mode_entries{};
   std::uint32_t kills = 0;
   std::uint32_t arms = 0;
+  std::uint32_t boot_fault_acknowledges = 0;  ///< acknowledge-faults commands accepted
   std::uint32_t time_reversals = 0;  ///< ticks whose now_us was before the mode's start (taken as no time elapsed)
 };
 
@@ -201,6 +205,7 @@ class FlightModeMachine {
   std::uint64_t recovery_since_us_ = 0;
   bool start_flight_pending_ = false;
   bool braking_ = false;  ///< hover, failsafe-hold or land is still stopping the previous reference
+  bool boot_faults_acknowledged_now_ = false;  ///< apply_command() to update(): this tick's acknowledge
   BrakingOffset<T> brake_{};
   std::uint64_t brake_since_us_ = 0;
   FlightModeCounters counters_{};

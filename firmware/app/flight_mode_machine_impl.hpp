@@ -348,6 +348,13 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       }
       enter(FlightMode::kLand, now);
       return CommandResult::kAccepted;
+    case CommandKind::kAcknowledgeBootFaults:
+      // On the ground with the rotors stopped only: an acknowledge is a person's statement
+      // that they read the record, and nothing in the air should be able to make it.
+      if (mode_ != FlightMode::kDisarmed) return CommandResult::kWrongMode;
+      ++counters_.boot_fault_acknowledges;
+      boot_faults_acknowledged_now_ = true;
+      return CommandResult::kAccepted;
   }
   return CommandResult::kUnknownCommand;
 }
@@ -422,6 +429,8 @@ FlightModeOutput<T> FlightModeMachine<T>::update(const FlightModeInputs<T>& in) 
   }
   FlightModeOutput<T> out = output(in);
   out.command_result = result;
+  out.acknowledge_boot_faults = boot_faults_acknowledged_now_;
+  boot_faults_acknowledged_now_ = false;
   last_update_us_ = in.now_us;
   return out;
 }

@@ -27,7 +27,7 @@ inline constexpr std::uint8_t kGroundStationNodeId = 100;
 /// Below the state and the rotor commands: a command is not part of the 1 kHz loop.
 inline constexpr std::uint8_t kFlightCommandPriority = 20;
 inline constexpr std::uint8_t kFlightCommandDlc = 8;  ///< 56 bits = 7 bytes + tail byte
-inline constexpr std::uint8_t kFlightCommandKindCount = 9;       ///< codes 0..8
+inline constexpr std::uint8_t kFlightCommandKindCount = 10;      ///< codes 0..9
 inline constexpr std::uint8_t kFlightCommandReferenceCount = 5;  ///< codes 0..4
 inline constexpr std::int32_t kFlightCommandPositionMaxCode = 8191;
 inline constexpr std::int32_t kFlightCommandPositionInvalidCode = -8192;
@@ -77,7 +77,7 @@ enum class FlightCommandDecodeStatus : std::uint8_t {
   kWrongDlc,           ///< not 8 bytes
   kNotSingleFrame,     ///< tail byte not start = end = 1, toggle 0
   kNotForThisNode,     ///< target_node_id is another node
-  kUnknownKind,        ///< kind code 9..15
+  kUnknownKind,        ///< kind code 10..15
   kUnknownReference,   ///< reference code 5..7
   kInvalidPosition,    ///< a position code of -8192
   kRetransmission,     ///< the last accepted transfer ID again, within the timeout

@@ -42,7 +42,7 @@ void enable_fault_exceptions() {
   asm volatile("dsb\n isb" ::: "memory");
 }
 
-bool take_fault_record(FaultRecord& out) {
+bool read_fault_record(FaultRecord& out) {
   if (!counter_valid()) {
     g_record = FaultRecord{};
     g_record.magic = kFaultTaken;
@@ -51,9 +51,13 @@ bool take_fault_record(FaultRecord& out) {
   }
   if (g_record.magic != kFaultPending) return false;
   out = g_record;
+  return true;
+}
+
+void acknowledge_fault_record() {
+  if (!counter_valid()) return;  // read_fault_record() made it valid at boot: not reached
   g_record.magic = kFaultTaken;
   g_record.magic_complement = ~kFaultTaken;
-  return true;
 }
 
 std::uint32_t fault_reset_count() { return counter_valid() ? g_record.fault_resets : 0U; }

@@ -1,9 +1,14 @@
 #include "hal/stm32f405/reset_cause.hpp"
 
 #include "hal/stm32f405/registers/mmio.hpp"
+#include "hal/stm32f405/registers/nvic.hpp"
 #include "hal/stm32f405/registers/rcc.hpp"
+#include "hal/stm32f405/watchdog_reset_latch.hpp"
 
 namespace fc::hal::stm32f405 {
+namespace {
+__attribute__((section(".noinit"))) WatchdogResetLatch g_watchdog_latch;
+}  // namespace
 
 ResetCause take_reset_cause() {
   const std::uint32_t csr = reg32(rcc::kCsr);
@@ -16,7 +21,18 @@ ResetCause take_reset_cause() {
   c.window_watchdog = (csr & rcc::kCsrWwdgRstf) != 0U;
   c.low_power = (csr & rcc::kCsrLpwrRstf) != 0U;
   set_bits(rcc::kCsr, rcc::kCsrRmvf);
+  c.watchdog_resets_unacknowledged = note_boot(g_watchdog_latch, c.independent_watchdog || c.window_watchdog);
   return c;
+}
+
+void acknowledge_watchdog_resets() { acknowledge(g_watchdog_latch); }
+
+void system_reset() {
+  asm volatile("dsb" ::: "memory");  // the latches' stores reach SRAM first
+  reg32(scb::kAircr) = scb::kAircrVectKey | (reg32(scb::kAircr) & scb::kAircrPrigroupMask) | scb::kAircrSysResetReq;
+  asm volatile("dsb" ::: "memory");
+  for (;;) {
+  }
 }
 
 }  // namespace fc::hal::stm32f405

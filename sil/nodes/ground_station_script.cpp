@@ -101,6 +101,7 @@ bool parse_step(const std::string& line, Step& s) {
   if (verb == "kill") return simple(CommandKind::kKill);
   if (verb == "hold") return simple(CommandKind::kHold);
   if (verb == "land") return simple(CommandKind::kLand);
+  if (verb == "acknowledge-faults") return simple(CommandKind::kAcknowledgeBootFaults);
   if (verb == "takeoff") {
     s.command.kind = CommandKind::kTakeoff;
     return args.size() == 1 && number(args[0], s.command.height_m);

@@ -3,6 +3,8 @@
 // sent, so a typo fails the run before the vehicle arms.
 //
 //   arm | disarm | kill | hold | land           a FlightCommand of that kind
+//   acknowledge-faults                          the same: the boot's fault record and watchdog
+//                                               resets read (disarmed only)
 //   takeoff H                                   climb H m above the arming point
 //   goto X Y Z                                  fly to (X, Y, Z) m (inertial, z down)
 //   start REFERENCE                             helix | lemniscate | hover | waypoints | paper-helix

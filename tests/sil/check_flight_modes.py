@@ -389,8 +389,16 @@ def check_esc_status_and_restart():
     restarts = [e["result"] for e in ev if e.get("event") == "restart"]
     esc = fc.get("esc_status", {})
     rn = fc.get("restart_node", {})
+    health = fc.get("health_assumed", {})
+    check("E: arm refused for the boot's fault record (--boot-faults both), acknowledge-faults accepted disarmed, "
+          "cleared through the restart",
+          answers[:2] == [("arm", "fault-record-unread"), ("acknowledge-faults", "accepted")]
+          and fc.get("arm_refusals", {}).get("fault-record-unread") == 1
+          and fc.get("arm_refusals", {}).get("watchdog-reset-unacknowledged", 0) == 0
+          and health.get("fault_record_unread") is False and health.get("watchdog_reset_unacknowledged") is False
+          and health.get("boot_fault_acknowledges") == 1, "%s; %s" % (answers[:2], health))
     check("E: arm refused while the plant's ESCs send no esc.Status (reason shown on the bus), accepted once they do",
-          answers[:2] == [("arm", "escs-not-reporting"), ("arm", "accepted")]
+          answers[2:4] == [("arm", "escs-not-reporting"), ("arm", "accepted")]
           and fc.get("arm_refusals", {}).get("escs-not-reporting") == 1, str(answers))
     sent = plant.get("esc", {}).get("status_sent", 0)
     per = esc.get("per_esc", [])

@@ -62,10 +62,11 @@ start_fc --duration 600 --config flight --state-source estimator --out "$out/p"
     --duration 600 --log-every 1 --out "$out/p" & p=$!
 fly p flight_modes_pose_loss
 
-# --- Flight E: the ESCs' esc.Status (silent for the first 2 s) and RestartNode.
-log "flight E: arm refused without esc.Status; RestartNode refused armed, accepted disarmed"
+# --- Flight E: the boot's faults and their acknowledge, the ESCs' esc.Status (silent for the
+# first 2 s) and RestartNode.
+log "flight E: arm refused for the boot's faults, acknowledged; refused without esc.Status; RestartNode"
 mkdir -p "$out/e"
-start_fc --duration 600 --param-store "$out/e/params.bin" --out "$out/e"
+start_fc --duration 600 --boot-faults both --param-store "$out/e/params.bin" --out "$out/e"
 "$plant" --start-on-ground --esc-status-from-s 2 --duration 600 --log-every 0 --out "$out/e" & p=$!
 fly e flight_modes_esc_restart
 exit 0

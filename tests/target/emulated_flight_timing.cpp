@@ -90,6 +90,7 @@ std::uint64_t g_now_us = 0;
 std::uint64_t g_tick_count = 0;
 bool g_deferred_requested = false;
 std::uint32_t g_watchdog_kicks = 0;
+std::uint32_t g_unexpected_acknowledges = 0;
 
 /// Counter stamps of one tick, taken in the hooks.
 struct Marks {
@@ -178,12 +179,15 @@ bool send_arming_status(std::uint8_t status) {
 BoardHealthFacts board_health_facts() {
   g_marks.health = InstructionCounter::now();
   BoardHealthFacts f;
-  f.fault_record_taken = false;
+  f.fault_record_pending = false;
   f.clock_from_crystal = true;
-  f.watchdog_reset = false;
+  f.watchdog_resets_unacknowledged = false;
   f.application_configured = true;
   return f;
 }
+
+// The script sends no acknowledge-faults (the board is healthy): reaching this is a failed run.
+void acknowledge_boot_faults() { ++g_unexpected_acknowledges; }
 
 }  // namespace fc::app
 
@@ -507,7 +511,7 @@ bool fly(std::uint32_t overhead) {
   app::g_flight_status.boot.application = app::prepare_flight_loops();
   app::prepare_vehicle_link();
   const bool configured = app::g_flight_status.boot.application == app::FlightApplication<float>::ConfigureResult::kOk;
-  const bool ok = configured && fly(overhead);
+  const bool ok = configured && fly(overhead) && g_unexpected_acknowledges == 0U;
 
   const Worst& w = g_worst;
   Line().text("ft_helix_s ").u64(FC_TIMING_HELIX_S).text(" helix_ticks ").u64(g_mission.helix_ticks)

@@ -1,5 +1,6 @@
 // fc_node's controller configuration by default: the STM32F405 image's (flight()) for a
-// commanded flight, the paper's for the paper's experiment, --config over either.
+// commanded flight, the paper's for the paper's experiment, --config over either; and the
+// board faults --boot-faults stands in for.
 #include <gtest/gtest.h>
 
 #include <initializer_list>
@@ -47,6 +48,25 @@ TEST(FcNodeOptions, ConfigOverridesTheDefaultInEitherOrder) {
 TEST(FcNodeOptions, AnUnknownConfigurationIsRefused) {
   FcNodeOptions o;
   EXPECT_FALSE(parse({"--config", "flight-decoupled"}, o));
+}
+
+TEST(FcNodeOptions, BootFaultsStandInForAFaultedBoardOnCommandedFlightsOnly) {
+  FcNodeOptions none;
+  ASSERT_TRUE(parse({}, none));
+  EXPECT_FALSE(none.boot_fault_record || none.boot_watchdog_reset);  // Linux has neither
+  FcNodeOptions record;
+  ASSERT_TRUE(parse({"--boot-faults", "fault-record"}, record));
+  EXPECT_TRUE(record.boot_fault_record && !record.boot_watchdog_reset);
+  FcNodeOptions watchdog;
+  ASSERT_TRUE(parse({"--boot-faults", "watchdog-reset"}, watchdog));
+  EXPECT_TRUE(!watchdog.boot_fault_record && watchdog.boot_watchdog_reset);
+  FcNodeOptions both;
+  ASSERT_TRUE(parse({"--boot-faults", "both"}, both));
+  EXPECT_TRUE(both.boot_fault_record && both.boot_watchdog_reset);
+  FcNodeOptions o;
+  EXPECT_FALSE(parse({"--boot-faults", "brown-out"}, o));
+  EXPECT_FALSE(parse({"--flight", "paper-experiment", "--boot-faults", "both"}, o));  // it arms itself
+  EXPECT_TRUE(parse({"--flight", "paper-experiment", "--boot-faults", "none"}, o));
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ TEST(FlightCommandBus, EveryKindAndReferenceRoundTrips) {
       t_us += 100'000;
     }
   }
-  EXPECT_EQ(rx.count(FlightCommandDecodeStatus::kOk), 45U);
+  EXPECT_EQ(rx.count(FlightCommandDecodeStatus::kOk), 50U);  // 10 kinds x 5 references
 }
 
 TEST(FlightCommandBus, EachRefusalHasItsReasonAndCount) {
@@ -99,7 +99,7 @@ TEST(FlightCommandBus, EachRefusalHasItsReasonAndCount) {
   FlightCommandMessage other = message(1);
   other.target_node_id = 11;
   refuse(frame(other), FlightCommandDecodeStatus::kNotForThisNode);
-  refuse(frame(message(9)), FlightCommandDecodeStatus::kUnknownKind);
+  refuse(frame(message(10)), FlightCommandDecodeStatus::kUnknownKind);
   refuse(frame(message(15)), FlightCommandDecodeStatus::kUnknownKind);
   refuse(frame(message(7, 5)), FlightCommandDecodeStatus::kUnknownReference);
   refuse(frame(message(6, 0, {0, -8192, 0})), FlightCommandDecodeStatus::kInvalidPosition);

@@ -116,6 +116,7 @@ bool accepted_in(CommandKind kind, FlightMode mode) {
     case CommandKind::kLand:
       return mode == FlightMode::kTakeoff || mode == FlightMode::kHover || mode == FlightMode::kTrajectory ||
              mode == FlightMode::kFailsafeHold;
+    case CommandKind::kAcknowledgeBootFaults: return mode == FlightMode::kDisarmed;
     default: return false;
   }
 }
@@ -149,6 +150,8 @@ TYPED_TEST(FlightModeTransitions, EveryCommandInEveryModeFollowsTheTable) {
       c.reference = ReferenceKind::kLemniscate;
       const FlightModeOutput<T> out = h.tick(c);
       const std::string what = std::string(command_kind_name(kind)) + " in " + std::string(flight_mode_name(mode));
+      // The platform clears its boot faults on exactly the accepted acknowledge, never otherwise.
+      EXPECT_EQ(out.acknowledge_boot_faults, kind == CommandKind::kAcknowledgeBootFaults && accepted_in(kind, mode)) << what;
       if (accepted_in(kind, mode)) {
         EXPECT_EQ(out.command_result, CommandResult::kAccepted) << what << ": " << command_result_name(out.command_result);
         EXPECT_EQ(out.mode, mode_after(kind, mode)) << what;

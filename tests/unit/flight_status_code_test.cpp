@@ -24,7 +24,7 @@ TEST(FlightStatusCode, EveryModeKindAndResultRoundTripsAndInvalidCodesAreRefused
   }
   app::FlightStatusCode out;
   EXPECT_FALSE(app::unpack_flight_status(0x0008, out));  // mode 8
-  EXPECT_FALSE(app::unpack_flight_status(0x0090, out));  // kind 9
+  EXPECT_FALSE(app::unpack_flight_status(0x00A0, out));  // kind 10 (9: acknowledge-faults)
   EXPECT_FALSE(app::unpack_flight_status(0x1300, out));  // result 19 (18: esc-errors-rising)
   EXPECT_EQ(app::node_health_of(app::FlightMode::kFailsafeDescent), NodeHealth::kError);
   EXPECT_EQ(app::node_health_of(app::FlightMode::kFailsafeHold), NodeHealth::kWarning);

@@ -10,7 +10,10 @@
 // (flight_status_code.hpp) and the node repeats it at 1 Hz.
 //
 // Health inputs on Linux: no fault record, no crystal, no watchdog exist here, so those
-// checks pass by construction (stated in fc_node.json "health_assumed"); the ESCs: from their
+// checks pass by construction (stated in fc_node.json "health_assumed"), unless --boot-faults
+// stands in for a board whose earlier run faulted (set_boot_faults): then the arm is refused
+// until an acknowledge-faults is accepted, through RestartNode too (on the board a reset is
+// not an acknowledge, firmware/app/stm32f405/board_health.hpp); the ESCs: from their
 // uavcan.equipment.esc.Status (offer_esc_status, esc_health_monitor.hpp), judged on the tick's
 // clock at every tick: arming is refused while one is not reporting or its error count rose.
 // In flight, a loss of ESC status is counted (fc_node.json "esc_status"), not a failsafe
@@ -55,11 +58,19 @@ class CommandedProgram {
     const bool ok = app_.configure(config, modes, typename ReferenceTrajectory<T>::Params{}) ==
                         FlightApplication<T>::ConfigureResult::kOk &&
                     parameters_valid;
-    health_.fault_record_unread = false;
+    health_.fault_record_unread = boot_fault_record_;
     health_.crystal_running = true;
-    health_.watchdog_reset_unacknowledged = false;
+    health_.watchdog_reset_unacknowledged = boot_watchdog_reset_;
     health_.parameters_valid = ok;
     return ok;
+  }
+
+  /// --boot-faults: what the board's boot would have found, pending until acknowledged.
+  void set_boot_faults(bool fault_record_pending, bool watchdog_reset_unacknowledged) {
+    boot_fault_record_ = fault_record_pending;
+    boot_watchdog_reset_ = watchdog_reset_unacknowledged;
+    health_.fault_record_unread = fault_record_pending;
+    health_.watchdog_reset_unacknowledged = watchdog_reset_unacknowledged;
   }
 
   /// A frame with esc.Status's data type: reassembled (refusals counted per reason); a
@@ -142,6 +153,7 @@ class CommandedProgram {
     const FlightMode before = app_.machine().mode();
     const FlightModeCounters counters_before = app_.machine().counters();
     const typename FlightApplication<T>::TickResult r = app_.tick(mi);
+    if (r.mode.acknowledge_boot_faults) set_boot_faults(false, false);
     TickOutput out;
     for (std::size_t i = 0; i < 4; ++i) out.command.rotor_speed_rad_s[i] = node_scalar_to_float(r.command.rotor_speed_rad_s[i]);
     if (mi.command.kind != CommandKind::kNone) {
@@ -202,9 +214,11 @@ class CommandedProgram {
                  flights_before_restarts_ + app_.flights_started(), name(app_.machine().mode()), c.kills, c.arms,
                  heartbeats_before_restarts_ + link_.heartbeats(), overflows_before_restarts_ + link_.queue_overflows(),
                  c.time_reversals);
-    (void)std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": false, \"crystal_running\": true,"
-                 " \"watchdog_reset_unacknowledged\": false,"
-                 " \"why\": \"no fault record, crystal or watchdog on Linux\"},\n");
+    (void)std::fprintf(f, " \"health_assumed\": {\"fault_record_unread\": %s, \"crystal_running\": true,"
+                 " \"watchdog_reset_unacknowledged\": %s, \"boot_fault_acknowledges\": %u,"
+                 " \"why\": \"no fault record, crystal or watchdog on Linux; the first two as --boot-faults gave them,"
+                 " until acknowledged\"},\n",
+                 boot_fault_record_ ? "true" : "false", boot_watchdog_reset_ ? "true" : "false", c.boot_fault_acknowledges);
     write_esc_json(f);
     (void)std::fprintf(f, " \"command_results\": {");
     print_counts(f, c.command_results, [](std::size_t i) { return command_result_name(static_cast<CommandResult>(i)); });
@@ -272,6 +286,7 @@ class CommandedProgram {
     add(t.mode_entries, c.mode_entries);
     t.kills += c.kills;
     t.arms += c.arms;
+    t.boot_fault_acknowledges += c.boot_fault_acknowledges;
     t.time_reversals += c.time_reversals;
     return t;
   }
@@ -348,6 +363,8 @@ class CommandedProgram {
   FlightApplication<T> app_{};
   FlightCommandLink<T> link_{};
   HealthInputs health_{};
+  bool boot_fault_record_ = false;   ///< --boot-faults fault-record|both, until acknowledged
+  bool boot_watchdog_reset_ = false;  ///< --boot-faults watchdog-reset|both, until acknowledged
   EscStatusLink esc_link_{};
   bool esc_reporting_ = false;
   std::uint32_t esc_losses_in_flight_ = 0, restarts_ = 0;

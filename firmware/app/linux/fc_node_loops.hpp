@@ -85,6 +85,7 @@ int FcNode<T>::run() {
   // --param-store: the parameters' configuration (defaults: the flight configuration); an
   // invalid one is flown by nobody: the node runs and refuses to arm (parameters-invalid).
   bool configured = true;
+  if (commanded()) commanded_.set_boot_faults(options_.boot_fault_record, options_.boot_watchdog_reset);
   if (commanded() && params_.enabled()) {
     if (!NodeParameters<T>::kSupported) {
       (void)std::fprintf(stderr, "fc_node: --param-store needs a float or double controller\n");

@@ -11,7 +11,7 @@ void print_fc_node_usage() {
             "               [--transfer-id-timeout-ms MS] [--config paper|flight]\n"
             "               [--flight commanded|paper-experiment] [--out DIR]\n"
             "               [--state-source truth|estimator] [--estimator-latency-ms MS]\n"
-            "               [--param-store PATH]\n"
+            "               [--param-store PATH] [--boot-faults none|fault-record|watchdog-reset|both]\n"
             "  --flight commanded (default): the mode machine flies what FlightCommand frames from the\n"
             "      ground station (node 100) command; NodeStatus at 1 Hz carries the mode.\n"
             "  --flight paper-experiment: the paper's experiment (arms itself after 0.5 s of state and\n"
@@ -24,6 +24,9 @@ void print_fc_node_usage() {
             "  --param-store PATH (commanded only): the node has the parameters of docs/parameters.md,\n"
             "      loaded from PATH at start (the defaults, the flight configuration, when there is none),\n"
             "      served over param.GetSet / param.ExecuteOpcode, saved to PATH; --config is then ignored.\n"
+            "  --boot-faults (commanded only): stand in for a board whose earlier run left a fault record,\n"
+            "      a watchdog reset, or both: every arm is refused for it until an acknowledge-faults\n"
+            "      command is accepted (default none: Linux has neither).\n"
             "  --precision fixed: the controller in Q31.32 fixed point (docs/fixed-point.md); flies\n"
             "      --flight paper-experiment on --state-source truth only (the mode machine and the\n"
             "      estimator have no fixed-point build yet).");
@@ -33,6 +36,7 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
   using fc::hal::linux_host::to_long;
   long ms = 0;
   bool config_given = false;
+  bool boot_faults_given = false;
   const bool ok = fc::hal::linux_host::parse_sil_node_command_line(
       argc, argv, print_fc_node_usage, o, [&](std::string_view name, std::string_view v) {
         if (name == "--precision") {
@@ -55,6 +59,11 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
         } else if (name == "--estimator-latency-ms") {
           if (!to_long(v, 0, 32, ms)) return false;
           o.estimator_latency_ms = static_cast<double>(ms);
+        } else if (name == "--boot-faults") {
+          if (v != "none" && v != "fault-record" && v != "watchdog-reset" && v != "both") return false;
+          o.boot_fault_record = v == "fault-record" || v == "both";
+          o.boot_watchdog_reset = v == "watchdog-reset" || v == "both";
+          boot_faults_given = v != "none";
         } else if (name == "--param-store") {
           if (v.empty()) return false;
           o.param_store = std::string(v);
@@ -71,7 +80,8 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
     (void)std::fprintf(stderr, "fc_node: --precision fixed flies --flight paper-experiment --state-source truth only\n");
     return false;
   }
-  return ok && o.duration_s > 0.0 && (o.param_store.empty() || o.program == FlightProgram::kCommanded);
+  return ok && o.duration_s > 0.0 && (o.param_store.empty() || o.program == FlightProgram::kCommanded) &&
+         (!boot_faults_given || o.program == FlightProgram::kCommanded);
 }
 
 }  // namespace fc::app::linux_node

@@ -33,6 +33,9 @@ struct FcNodeOptions : fc::hal::linux_host::SilNodeOptions {
   FlightProgram program = FlightProgram::kCommanded;
   StateSource state_source = StateSource::kTruth;  ///< estimator: estimator_state_source.hpp
   double estimator_latency_ms = 5.0;               ///< the pose latency the estimator compensates
+  /// --boot-faults: the board faults fc_node stands in for (Linux has none), commanded only.
+  bool boot_fault_record = false;
+  bool boot_watchdog_reset = false;
   std::string param_store;  ///< --param-store PATH: parameters from/to this file (fc_node_parameters.hpp); empty: none
 };
 

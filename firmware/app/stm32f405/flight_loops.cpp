@@ -69,6 +69,7 @@ std::atomic<std::uint32_t> g_position_done_tick{0};
   in.health = board_health(facts, esc_status_link().evaluate(now_us));
   in.position_dead_reckoned_us = 0;  // the state over CAN is measured whole, never dead-reckoned
   g_mode = g_app.get().update_modes(in);
+  if (g_mode.acknowledge_boot_faults) acknowledge_boot_faults();
   const bool answered = in.command.kind != CommandKind::kNone;
   if (answered) note_answer(st.status, in.command.kind, g_mode.command_result);
   st.status.mode = g_mode.mode;

@@ -19,7 +19,7 @@ namespace fc::app {
 
 struct BootStatus {  // written by image_main() before the loops start
   fc::hal::stm32f405::ResetCause reset_cause{};
-  bool fault_record_taken = false;  ///< the previous run ended in a recorded fault
+  bool fault_record_pending = false;  ///< a recorded fault not acknowledged (this reset's or an earlier one's)
   fc::hal::stm32f405::FaultRecord fault_record{};
   std::uint32_t fault_resets = 0;  ///< recorded faults since power-up
   fc::hal::stm32f405::ClockReport clock{};
@@ -44,6 +44,9 @@ struct AttitudeLoopStatus {  // written by the 1 kHz interrupt
   std::uint32_t position_overruns = 0;       ///< a position run was still busy when the next was due
   std::uint32_t watchdog_withheld = 0;       ///< ticks the kick was withheld (position loop stalled)
   std::uint32_t commands_not_sent = 0;
+  /// An acknowledge-faults command was accepted: the fault record and the watchdog latch are
+  /// cleared in RAM for the next boot, and this boot's pre-arm health no longer refuses on them.
+  bool boot_faults_acknowledged = false;
 };
 
 struct PositionLoopStatus {  // written by the position interrupt
@@ -61,16 +64,25 @@ struct FlightImageStatus {
 /// `fc::app::g_flight_status`).
 extern FlightImageStatus g_flight_status;
 
-/// The pre-arm facts of a boot (board_health.hpp says what each refuses): the application's
-/// configuration is judged by the loops.
-inline BoardHealthFacts health_facts_of(const BootStatus& boot) {
+/// The pre-arm facts of a boot (board_health.hpp says what each refuses), and whether they were
+/// acknowledged since: the application's configuration is judged by the loops.
+inline BoardHealthFacts health_facts_of(const BootStatus& boot, bool boot_faults_acknowledged) {
   BoardHealthFacts f;
-  f.fault_record_taken = boot.fault_record_taken;
+  f.fault_record_pending = boot.fault_record_pending;
   f.clock_from_crystal =
       boot.clock.source == fc::hal::stm32f405::ClockSource::kHsePll && boot.clock.failure == fc::hal::stm32f405::ClockFailure::kNone;
-  f.watchdog_reset = boot.reset_cause.independent_watchdog || boot.reset_cause.window_watchdog;
+  f.watchdog_resets_unacknowledged = boot.reset_cause.watchdog_resets_unacknowledged != 0U;
   f.application_configured = boot.application == FlightApplication<float>::ConfigureResult::kOk;
+  f.boot_faults_acknowledged = boot_faults_acknowledged;
   return f;
+}
+
+/// What an accepted acknowledge-faults does on the board: the records in .noinit RAM cleared
+/// for the next boot, and the flag this boot's health reads. 1 kHz interrupt only.
+inline void acknowledge_boot_faults_on_board(AttitudeLoopStatus& st) {
+  fc::hal::stm32f405::acknowledge_fault_record();
+  fc::hal::stm32f405::acknowledge_watchdog_resets();
+  st.boot_faults_acknowledged = true;
 }
 
 }  // namespace fc::app

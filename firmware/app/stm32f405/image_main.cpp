@@ -21,7 +21,7 @@
   fc::app::BootStatus& boot = fc::app::g_flight_status.boot;
 
   boot.reset_cause = hal::take_reset_cause();
-  boot.fault_record_taken = hal::take_fault_record(boot.fault_record);
+  boot.fault_record_pending = hal::read_fault_record(boot.fault_record);
   boot.fault_resets = hal::fault_reset_count();
   hal::enable_fault_exceptions();
 

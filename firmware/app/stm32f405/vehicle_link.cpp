@@ -86,6 +86,10 @@ bool send_arming_status(std::uint8_t status) {
       g_arming_status_transfer_id, counters.arming_status_sent, counters.arming_status_not_sent);
 }
 
-BoardHealthFacts board_health_facts() { return health_facts_of(g_flight_status.boot); }
+BoardHealthFacts board_health_facts() {
+  return health_facts_of(g_flight_status.boot, g_flight_status.attitude.boot_faults_acknowledged);
+}
+
+void acknowledge_boot_faults() { acknowledge_boot_faults_on_board(g_flight_status.attitude); }
 
 }  // namespace fc::app

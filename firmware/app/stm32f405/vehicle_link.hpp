@@ -89,6 +89,10 @@ const EscStatusLink& esc_status_link();
 /// flight_status.hpp; the smoke image: the same, with QEMU's missing crystal stood in for
 /// after its refusal was shown, smoke/smoke_vehicle_link.cpp).
 BoardHealthFacts board_health_facts();
+/// An acknowledge-faults command was accepted (1 kHz interrupt): the board clears the fault
+/// record and the watchdog latch for the next boot, and board_health_facts() reports them
+/// acknowledged from now on.
+void acknowledge_boot_faults();
 
 const VehicleLinkCounters& vehicle_link_counters();
 

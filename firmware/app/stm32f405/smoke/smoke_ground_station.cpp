@@ -5,8 +5,9 @@
 // the link alive. The steps (SmokeStep):
 //   arm before any state (refused: state-stale); 3 s of valid state without a command (stays
 //   disarmed); arm on QEMU's HSI fallback (refused: crystal-not-running); then, with the
-//   crystal stood in for: arm, takeoff 1 m, hover, land, touchdown (disarmed); 1.5 s quiet
-//   (no re-arm); arm, takeoff, hover, kill (rotors 0 on the kill's tick); arm, takeoff, hover,
+//   crystal stood in for: arm, takeoff 1 m, hover, acknowledge-faults (refused in the air:
+//   wrong-mode), land, touchdown (disarmed); 1.5 s quiet (no re-arm); acknowledge-faults
+//   (accepted on the ground); arm, takeoff, hover, kill (rotors 0 on the kill's tick); arm, takeoff, hover,
 //   a 1.2 s state outage (the failsafe descent: open loop, all four rotors at the documented
 //   descent speed), the state back (land after state_recovery_s), touchdown; 1.5 s quiet.
 #include "firmware/app/flight_command_from_bus.hpp"
@@ -123,10 +124,16 @@ SmokeWorldControl smoke_ground_station_tick(std::uint64_t tick, std::uint64_t no
       break;
     case S::kArm1: command_step(CommandKind::kArm, CommandResult::kAccepted, S::kTakeoff1); break;
     case S::kTakeoff1: command_step(CommandKind::kTakeoff, CommandResult::kAccepted, S::kHover1, kTakeoffHeightM); break;
-    case S::kHover1: wait_mode(FlightMode::kHover, S::kLand1); break;
+    case S::kHover1: wait_mode(FlightMode::kHover, S::kAcknowledgeInAir); break;
+    case S::kAcknowledgeInAir:
+      command_step(CommandKind::kAcknowledgeBootFaults, CommandResult::kWrongMode, S::kLand1);
+      break;
     case S::kLand1: command_step(CommandKind::kLand, CommandResult::kAccepted, S::kTouchdown1); break;
     case S::kTouchdown1: wait_mode(FlightMode::kDisarmed, S::kQuietAfterLanding); break;
-    case S::kQuietAfterLanding: quiet(S::kArm2); break;
+    case S::kQuietAfterLanding: quiet(S::kAcknowledgeOnGround); break;
+    case S::kAcknowledgeOnGround:
+      command_step(CommandKind::kAcknowledgeBootFaults, CommandResult::kAccepted, S::kArm2);
+      break;
     case S::kArm2: command_step(CommandKind::kArm, CommandResult::kAccepted, S::kTakeoff2); break;
     case S::kTakeoff2: command_step(CommandKind::kTakeoff, CommandResult::kAccepted, S::kHover2, kTakeoffHeightM); break;
     case S::kHover2: wait_mode(FlightMode::kHover, S::kKilled); break;

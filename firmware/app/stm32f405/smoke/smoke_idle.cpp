@@ -1,15 +1,21 @@
 // The smoke image's thread mode: lets the loops run, then reports through semihosting
-// and ends QEMU with the verdict. Two boots:
+// and ends QEMU with the verdict. Four boots:
 //   1. boots like the flight image (on QEMU: HSE times out -> HSI fallback, CAN init
 //      times out) and flies the ground station's script (smoke_ground_station.cpp: refused
-//      arms, commanded arms, takeoff, hover, land, kill, a state outage, no re-arm); once it
-//      has ended (or at kLastTick) checks what the ground station saw and the image's
-//      counters, then faults on purpose (an undefined instruction) so the fault handler
-//      records and resets.
+//      arms, commanded arms, takeoff, hover, acknowledge-faults refused in the air and
+//      accepted on the ground, land, kill, a state outage, no re-arm); once it has ended (or
+//      at kLastTick) checks what the ground station saw and the image's counters, then
+//      faults on purpose (an undefined instruction) so the fault handler records and resets.
 //   2. finds the fault record, checks it names this file's trigger and that the board's
-//      health now refuses an arm (fault-record-unread), exits. (It does not wait for ticks:
-//      QEMU 7.2's TIM2 raises no update interrupt after an emulated reset, measured; on the
-//      part the second boot runs like the first.)
+//      health now refuses an arm (fault-record-unread), then resets by software without an
+//      acknowledge.
+//   3. finds the same record still pending (a reset is not an acknowledge), acknowledges it
+//      as an accepted acknowledge-faults command does (acknowledge_boot_faults()), checks the
+//      health no longer refuses, and resets again.
+//   4. finds no record pending and the fault counter kept, exits.
+// Boots 2-4 do not wait for ticks: QEMU 7.2's TIM2 raises no update interrupt after an
+// emulated reset (measured), so their checks run from thread mode; on the part they run like
+// the first.
 // Thread mode only: the real-time path stays free of output.
 #include <cstdint>
 
@@ -20,6 +26,7 @@
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 #include "firmware/math/scalar_math.hpp"
 #include "firmware/protocol/arming_status.hpp"
+#include "hal/stm32f405/reset_cause.hpp"
 #include "hal/stm32f405/startup.hpp"
 #include "hal/stm32f405/tick_timer.hpp"
 #include "tests/target/semihosting.hpp"
@@ -51,12 +58,17 @@ bool check(const char* what, bool ok) {
   return ok;
 }
 
-[[gnu::noinline]] void trigger_fault() { __builtin_trap(); }  // udf: UsageFault, UNDEFINSTR
+[[noreturn, gnu::noinline]] void trigger_fault() { __builtin_trap(); }  // udf: UsageFault, UNDEFINSTR
 
 std::uint32_t count_of(const std::array<std::uint32_t, kCommandResultCount>& a, CommandResult r) {
   return a[static_cast<std::size_t>(r)];
 }
 std::uint32_t auto_count(const FlightModeCounters& c, AutoTransition t) { return c.auto_transitions[static_cast<std::size_t>(t)]; }
+std::size_t answers_of(const SmokeGroundStationReport& g, CommandKind kind, CommandResult result) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < g.answer_count; ++i) n += g.answers[i].kind == kind && g.answers[i].result == result ? 1U : 0U;
+  return n;
+}
 bool answer_is(const SmokeGroundStationReport& g, std::size_t i, CommandKind kind, CommandResult result) {
   return i < g.answer_count && g.answers[i].kind == kind && g.answers[i].result == result;
 }
@@ -187,13 +199,17 @@ bool report_first_boot() {
   ok &= check("commands within [0, max] and decodable", vehicle.commands_out_of_range == 0 && vehicle.last_decoded_ok);
   ok &= check("no spurious timer interrupt", hal::tick_timer().spurious_interrupts() == 0);
   ok &= check("stack within its region", fc::hal::stack_high_water_bytes() < fc::hal::stack_size_bytes());
-  ok &= check("no fault record on the first boot", !s.boot.fault_record_taken);
+  ok &= check("no fault record on the first boot", !s.boot.fault_record_pending);
+  ok &= check("acknowledge-faults: refused in hover (wrong-mode), accepted disarmed, the board acknowledged",
+              answers_of(g, CommandKind::kAcknowledgeBootFaults, CommandResult::kWrongMode) == 1 &&
+                  answers_of(g, CommandKind::kAcknowledgeBootFaults, CommandResult::kAccepted) == 1 &&
+                  mc.boot_fault_acknowledges == 1 && a.boot_faults_acknowledged);
   return ok;
 }
 
-bool report_second_boot() {
-  const FlightImageStatus& s = g_flight_status;
-  const hal::FaultRecord& r = s.boot.fault_record;
+/// The fault record boot 1's trigger left: what boots 2 and 3 must both read.
+bool record_names_the_trigger(const BootStatus& boot) {
+  const hal::FaultRecord& r = boot.fault_record;
   const auto trigger = reinterpret_cast<std::uintptr_t>(&trigger_fault) & ~std::uintptr_t{1};
   put("fault.kind", static_cast<std::uint64_t>(r.kind));
   put("fault.frame_valid", r.frame_valid);
@@ -202,18 +218,46 @@ bool report_second_boot() {
   put("fault.xpsr", r.xpsr);
   put("fault.cfsr", r.cfsr);
   put("fault.hfsr", r.hfsr);
-  put("fault.resets", s.boot.fault_resets);
+  put("fault.resets", boot.fault_resets);
   put("trigger_fault_address", trigger);
   bool ok = true;
-  ok &= check("fault record taken", s.boot.fault_record_taken);
+  ok &= check("fault record pending", boot.fault_record_pending);
   ok &= check("usage fault, undefined instruction",
               r.kind == hal::FaultKind::kUsageFault && (r.cfsr & kCfsrUndefinedInstruction) != 0U);
   ok &= check("stacked pc is the trigger", r.frame_valid == 1U && r.pc >= trigger && r.pc < trigger + 8U);
-  ok &= check("one fault reset counted", s.boot.fault_resets == 1);
+  ok &= check("one fault reset counted", boot.fault_resets == 1);
+  return ok;
+}
+
+bool fault_record_refuses_arm() {
+  return board_health(board_health_facts(), EscHealth{true, true, 0, 0}).fault_record_unread;
+}
+
+bool report_second_boot() {
+  const FlightImageStatus& s = g_flight_status;
+  bool ok = record_names_the_trigger(s.boot);
   ok &= check("boot application, timer and watchdog set up again",
               s.boot.application == FlightApplication<float>::ConfigureResult::kOk && s.boot.tick_timer == hal::TickTimerResult::kOk);
-  ok &= check("the board's health after the fault: fault record unread (an arm is refused)",
-              board_health(health_facts_of(s.boot), EscHealth{true, true, 0, 0}).fault_record_unread);
+  ok &= check("the board's health after the fault: fault record unread (an arm is refused)", fault_record_refuses_arm());
+  return ok;
+}
+
+bool report_third_boot() {
+  bool ok = record_names_the_trigger(g_flight_status.boot);
+  ok &= check("after a reset without an acknowledge: the record still refuses an arm", fault_record_refuses_arm());
+  // No ticks run in this boot on QEMU (above): thread mode is the only writer here.
+  acknowledge_boot_faults();
+  ok &= check("acknowledged: the fault record no longer refuses an arm", !fault_record_refuses_arm());
+  return ok;
+}
+
+bool report_fourth_boot() {
+  const BootStatus& boot = g_flight_status.boot;
+  put("fault.resets", boot.fault_resets);
+  bool ok = true;
+  ok &= check("after the acknowledge and a reset: no fault record pending", !boot.fault_record_pending);
+  ok &= check("the fault counter kept (1) through the acknowledge and two software resets", boot.fault_resets == 1);
+  ok &= check("the board's health does not refuse on the fault record", !fault_record_refuses_arm());
   return ok;
 }
 
@@ -226,19 +270,28 @@ void idle() {
     ++g_boots.count;
     Line{}.text("boot ").u64(g_boots.count).text(" reached idle at tick ").u64(hal::tick_timer().tick_count()).emit();
   }
-  const bool second = g_flight_status.boot.fault_record_taken || g_boots.count > 1;
-  if (!second && smoke_ground_station_report().step != SmokeStep::kDone && hal::tick_timer().tick_count() < kLastTick) {
+  const std::uint32_t boot = g_boots.count;
+  if (boot == 1U && smoke_ground_station_report().step != SmokeStep::kDone && hal::tick_timer().tick_count() < kLastTick) {
     asm volatile("wfi" ::: "memory");
     return;
   }
-  put("boot", g_boots.count);
-  if (!second) {
-    const bool ok = report_first_boot();
-    if (!ok) fc::target::semihosting_exit(false);
-    Line{}.text("first boot passed; faulting on purpose").emit();
-    trigger_fault();
+  put("boot", boot);
+  switch (boot) {
+    case 1U:
+      if (!report_first_boot()) fc::target::semihosting_exit(false);
+      Line{}.text("first boot passed; faulting on purpose").emit();
+      trigger_fault();
+    case 2U:
+      if (!report_second_boot()) fc::target::semihosting_exit(false);
+      Line{}.text("second boot passed; resetting without an acknowledge").emit();
+      hal::system_reset();
+    case 3U:
+      if (!report_third_boot()) fc::target::semihosting_exit(false);
+      Line{}.text("third boot passed; resetting after the acknowledge").emit();
+      hal::system_reset();
+    default:
+      fc::target::semihosting_exit(boot == 4U && report_fourth_boot());
   }
-  fc::target::semihosting_exit(report_second_boot());
 }
 
 }  // namespace fc::app

@@ -47,8 +47,11 @@ enum class SmokeStep : std::uint8_t {
   kArmBeforeState,  ///< arm before any state: refused, state-stale
   kStateNoCommand,  ///< seconds of valid state, no command: still disarmed
   kArmOnHsi,        ///< arm on QEMU's HSI fallback: refused, crystal-not-running
-  kArm1, kTakeoff1, kHover1, kLand1, kTouchdown1,
+  kArm1, kTakeoff1, kHover1,
+  kAcknowledgeInAir,  ///< acknowledge-faults in hover: refused, wrong-mode
+  kLand1, kTouchdown1,
   kQuietAfterLanding,  ///< disarmed, valid state, no command: stays disarmed
+  kAcknowledgeOnGround,  ///< acknowledge-faults disarmed: accepted (the board acknowledges)
   kArm2, kTakeoff2, kHover2, kKilled,
   kArm3, kTakeoff3, kHover3, kOutage, kRecoveredLand, kTouchdown3,
   kQuietAtEnd,

@@ -133,13 +133,15 @@ bool send_arming_status(std::uint8_t status) {
 }
 
 BoardHealthFacts board_health_facts() {
-  BoardHealthFacts f = health_facts_of(g_flight_status.boot);
+  BoardHealthFacts f = health_facts_of(g_flight_status.boot, g_flight_status.attitude.boot_faults_acknowledged);
   // QEMU's netduinoplus2 has no RCC: the HSE never starts and the real judgement (no crystal)
   // refuses every arm, which the script shows first; then this board stands in for one whose
   // crystal started, so the rest of the flight can be flown.
   if (g_control.crystal_stand_in) f.clock_from_crystal = true;
   return f;
 }
+
+void acknowledge_boot_faults() { acknowledge_boot_faults_on_board(g_flight_status.attitude); }
 
 const SmokeVehicleReport& smoke_vehicle_report() { return g_report; }
 
