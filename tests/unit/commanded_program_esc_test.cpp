@@ -115,6 +115,35 @@ TEST(CommandedProgramEsc, RestartStartsDisarmedWithoutEscKnowledge) {
   EXPECT_EQ(r.program.restarts(), 1U);
 }
 
+// --boot-faults: the board's faults refuse in the pre-arm order (the record first, then the
+// watchdog), a restart is not an acknowledge (on the board a reset keeps both,
+// board_health.hpp), an acknowledge-faults clears both, and a restart after it keeps them clear.
+TEST(CommandedProgramEsc, BootFaultsRefuseUntilAcknowledgedAndARestartIsNoAcknowledge) {
+  Rig r;
+  r.program.set_boot_faults(true, true);
+  r.run_ms(300, true);
+  EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kFaultRecordUnread);
+  const auto restart = [&r] {
+    r.program.restart(r.now_us);
+    FlightControllerConfig<float> c = FlightControllerConfig<float>::flight();
+    c.position_law = PositionLawKind::kPpcNdicHdo;
+    c.set_decay_rates(FlightControllerConfig<float>::kFeasibleDecayRates);
+    ASSERT_TRUE(r.program.configure(c));
+    r.run_ms(300, true);
+  };
+  restart();
+  EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kFaultRecordUnread);
+  r.program.set_boot_faults(false, true);  // the watchdog alone: its own reason
+  EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kWatchdogResetUnacknowledged);
+  r.program.set_boot_faults(true, true);
+  EXPECT_EQ(r.command(CommandKind::kAcknowledgeBootFaults), CommandResult::kAccepted);
+  EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kAccepted);
+  EXPECT_EQ(r.command(CommandKind::kAcknowledgeBootFaults), CommandResult::kWrongMode);  // armed
+  ASSERT_EQ(r.command(CommandKind::kDisarm), CommandResult::kAccepted);
+  restart();
+  EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kAccepted);
+}
+
 // A node started at a later time on its clock (lockstep: a process restarted mid-flight sees
 // the plant's sample time): its uptime starts at 0 there and counts whole seconds from it,
 // however long the clock ran before; a second start changes nothing.
