@@ -2,9 +2,10 @@
 // flies what it decides. The glue a node or an image needs between its HAL and the rotors,
 // in one platform-free place (issue 9: one flight application for the image and fc_node).
 //
-//   tick(inputs): mode machine update -> if closed loop: reset the controller when a flight
-//   starts, then FlightController::tick(state, reference); otherwise the machine's rotor
-//   command (stopped, idle, or the open-loop descent). fc_node's single-thread schedule.
+//   tick(inputs, schedule): mode machine update -> if closed loop: reset the controller when a
+//   flight starts, then FlightController::tick(state, reference) (kPositionFirst) or
+//   tick_position_deferred() (kPositionDeferred, the image's order); otherwise the machine's
+//   rotor command (stopped, idle, or the open-loop descent). fc_node's single-thread schedule.
 //
 //   The split schedule (the STM32F405 image: attitude side in a 1 kHz interrupt, position loop
 //   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
@@ -14,8 +15,10 @@
 //            PositionInput to hand to the position side -> attitude_tick(flight tick, state,
 //            output);
 //     deferred: position_tick(input.flight_tick, input.state, input.reference).
-//   Run in that order on one thread it gives tick()'s rotor commands bit for bit, the velocity
-//   mean over the position period included (FlightControllerConfig::flight()), tested in
+//   On one thread, with position_tick() run before attitude_tick() on a position tick, the
+//   pieces give tick(kPositionFirst)'s rotor commands bit for bit; run after it, as the image's
+//   interrupts run them, tick(kPositionDeferred)'s; the velocity mean over the position
+//   period included (FlightControllerConfig::flight()). Both tested in
 //   flight_application_split_test.cpp.
 //
 // The authority numbers of the mode machine (tilt, lift limits, vehicle model) are copied
@@ -62,7 +65,7 @@ class FlightApplication {
     FlightModeOutput<T> mode{};
   };
 
-  TickResult tick(const FlightModeInputs<T>& in) {
+  TickResult tick(const FlightModeInputs<T>& in, LoopSchedule schedule = LoopSchedule::kPositionFirst) {
     TickResult r;
     r.mode = machine_.update(in);
     if (r.mode.drive == RotorDrive::kAttitudeHeld) {
@@ -77,7 +80,8 @@ class FlightApplication {
       controller_.reset();
       ++flights_started_;
     }
-    r.command = controller_.tick(in.state, r.mode.reference);
+    r.command = schedule == LoopSchedule::kPositionDeferred ? controller_.tick_position_deferred(in.state, r.mode.reference)
+                                                            : controller_.tick(in.state, r.mode.reference);
     return r;
   }
 

@@ -5,7 +5,9 @@
 // tick() is the 1 kHz schedule used by the SIL and the emulated target: on every
 // `position_divider`-th tick (the first included) position_tick() runs first, then
 // attitude_tick(). The flight image calls the two loops from two interrupts instead (the
-// position loop at the lower priority); they share nothing but the attitude setpoint,
+// position loop at the lower priority, requested by the 1 kHz one and run after it, so the
+// new setpoint flies from the next tick: tick_position_deferred() is that order on one
+// thread, for the SIL and the in-process runs that fly the image's schedule); they share nothing but the attitude setpoint,
 // handed over lock-free (LatestValue), and each keeps its own clock from the 1 kHz tick
 // index it is given. Position loop:
 //   observer estimate -> position law (BNDIC / NDIC+ESO / NDIC+HDO / PPC+NDIC+HDO)
@@ -49,6 +51,12 @@ struct AttitudeSetpoint {
   T roll_rad = T(0);
   T pitch_rad = T(0);
   T lift_N = T(0);
+};
+
+/// When a position tick's new setpoint reaches the attitude loop.
+enum class LoopSchedule : std::uint8_t {
+  kPositionFirst,     ///< tick(): on the same tick (the paper's experiment, the SIL by default)
+  kPositionDeferred,  ///< tick_position_deferred(): from the next tick, as the flight image's interrupts run
 };
 
 /// The mean acceleration the rotors' lift gave the vehicle along its measured attitude over
@@ -114,6 +122,12 @@ class FlightController {
 
   /// One 1 kHz tick: the measured state now, the reference sampled at the same instant.
   RotorCommand<T> tick(const VehicleState<T>& state, const PositionReference<T>& reference);
+  /// The same tick in the flight image's order (LoopSchedule::kPositionDeferred): the
+  /// attitude loop on the setpoint it has, then, on a position tick, the position loop on
+  /// the same inputs tick() gives it; its setpoint flies from the next tick, one tick later
+  /// than tick()'s. What the image's two interrupts do when the deferred run finishes within
+  /// its 1 ms (the image counts a run that does not: position_overruns).
+  RotorCommand<T> tick_position_deferred(const VehicleState<T>& state, const PositionReference<T>& reference);
 
   /// The 200 Hz position loop, run for 1 kHz tick index `tick`; publishes the setpoint.
   void position_tick(std::uint64_t tick, const VehicleState<T>& state, const PositionReference<T>& reference);

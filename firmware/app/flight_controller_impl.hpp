@@ -190,6 +190,22 @@ RotorCommand<T> FlightController<T>::tick(const VehicleState<T>& state, const Po
 }
 
 template <typename T>
+RotorCommand<T> FlightController<T>::tick_position_deferred(const VehicleState<T>& state,
+                                                            const PositionReference<T>& reference) {
+  const std::uint64_t k = tick_count_++;
+  status_.tick_count = tick_count_;
+  if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
+    prepare_position_state(state, nullptr);
+    return attitude_tick(k, state, reference.yaw_rad);
+  }
+  VehicleState<T> position_state = state;
+  prepare_position_state(state, &position_state);
+  const RotorCommand<T> command = attitude_tick(k, state, reference.yaw_rad);
+  position_tick(k, position_state, reference);
+  return command;
+}
+
+template <typename T>
 void FlightController<T>::prepare_position_state(const VehicleState<T>& state, VehicleState<T>* position_state) {
   if (!config_.average_velocity_over_position_period) return;
   const bool averaged = accumulate_velocity(state);

@@ -83,6 +83,7 @@ FlightSpec flight_spec_for(const CampaignSpec& campaign, const Draw& draw, fc::P
   spec.controller = controller;
   spec.precision = campaign.precision;
   spec.state_source = campaign.state_source;
+  spec.position_loop_deferred = campaign.position_loop_deferred;
   spec.envelope = EnvelopeChoice::kFeasible;
   const auto& h = fc::FlightControllerConfig<double>::kFeasibleDecayRates;
   spec.decay_rates_1_s = {h[0], h[1], h[2]};

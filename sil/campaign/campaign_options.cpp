@@ -78,6 +78,9 @@ bool take(CampaignOptions& o, std::string_view name, std::string_view value) {
   } else if (name == "--state-source") {
     if (value != "truth" && value != "estimator") return false;
     s.state_source = value == "estimator" ? StateSource::kEstimator : StateSource::kTruth;
+  } else if (name == "--schedule") {
+    if (value != "position-first" && value != "position-deferred") return false;
+    s.position_loop_deferred = value == "position-deferred";
   } else if (name == "--jobs") {
     if (!to_long(value, 1, 1024, n)) return false;
     o.jobs = static_cast<unsigned>(n);
@@ -103,6 +106,7 @@ void print_campaign_usage() {
       "usage: campaign --runs N --seed S [--profile realistic|ideal]\n"
       "                [--controllers bndic,ndic-eso,ndic-hdo,ppc-ndic-hdo] [--configs paper,flight,flight-decoupled]\n"
       "                [--precision float|double|fixed] [--state-source truth|estimator]\n"
+      "                [--schedule position-first|position-deferred]  (the image's order of a position tick)\n"
       "                [--jobs J] [--duration S] [--out DIR]\n"
       "                [--shard K/N]          fly the K-th (1..N) of N disjoint slices: DIR/shard_K_of_N.txt\n"
       "       campaign --merge DIR... [--out DIR]   combine shard files into the unsharded summary\n"

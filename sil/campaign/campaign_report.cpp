@@ -44,10 +44,11 @@ void put_quantiles(std::FILE* f, const std::optional<Quantiles>& q, bool with_me
 
 void put_header(std::FILE* f, const CampaignSpec& spec) {
   std::fprintf(f, "{\n  \"schema\": \"ppcfc-campaign-summary/1\",\n  \"seed\": %llu,\n  \"runs\": %zu,\n"
-               "  \"profile\": \"%s\",\n  \"precision\": \"%s\",\n  \"state_source\": \"%s\",\n"
+               "  \"profile\": \"%s\",\n  \"precision\": \"%s\",\n  \"state_source\": \"%s\",\n  \"schedule\": \"%s\",\n"
                "  \"envelope\": \"feasible\",\n  \"duration_s\": ",
                static_cast<unsigned long long>(spec.seed), spec.runs, draw_profile_name(spec.profile),
-               precision_name(spec.precision), state_source_name(spec.state_source));
+               precision_name(spec.precision), state_source_name(spec.state_source),
+               spec.position_loop_deferred ? "position-deferred" : "position-first");
   put_number(f, spec.duration_s);
   std::fputs(",\n  \"controllers\": [", f);
   for (std::size_t c = 0; c < spec.controllers.size(); ++c) std::fprintf(f, "%s\"%s\"", c ? ", " : "", controller_name(spec, c));

@@ -36,6 +36,7 @@ struct CampaignSpec {
   Precision precision = Precision::kFloat;
   /// What every flight's controller is fed: the (sensed) truth or the onboard estimator.
   StateSource state_source = StateSource::kTruth;
+  bool position_loop_deferred = false;  ///< --schedule position-deferred: the flight image's order
   double duration_s = 30.0;
   Shard shard{};
 };

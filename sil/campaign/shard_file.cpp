@@ -12,7 +12,7 @@
 namespace sil::campaign {
 namespace {
 
-constexpr const char* kMagic = "ppcfc-campaign-shard/1";
+constexpr const char* kMagic = "ppcfc-campaign-shard/2";  // 2: the schedule line
 
 std::string hex(double v) {
   char buf[40];
@@ -48,7 +48,8 @@ std::string joined_configs(const CampaignSpec& s) {
 std::string definition(const CampaignSpec& s) {
   std::ostringstream o;
   o << "seed " << s.seed << "\nruns " << s.runs << "\nprofile " << draw_profile_name(s.profile) << "\nprecision "
-    << precision_name(s.precision) << "\nstate_source " << state_source_name(s.state_source) << "\nduration_s " << hex(s.duration_s) << "\ncontrollers " << joined_controllers(s)
+    << precision_name(s.precision) << "\nstate_source " << state_source_name(s.state_source)
+    << "\nschedule " << (s.position_loop_deferred ? "position-deferred" : "position-first") << "\nduration_s " << hex(s.duration_s) << "\ncontrollers " << joined_controllers(s)
     << "\nconfigs " << joined_configs(s) << "\n";
   return o.str();
 }
@@ -101,17 +102,20 @@ bool parse_definition(std::istream& in, CampaignSpec& s) {
   std::string profile;
   std::string precision;
   std::string state_source;
+  std::string schedule;
   std::string duration;
   std::string controllers;
   std::string configs;
-  in >> key >> s.seed >> key >> s.runs >> key >> profile >> key >> precision >> key >> state_source >> key >> duration >> key >> controllers >>
-      key >> configs;
+  in >> key >> s.seed >> key >> s.runs >> key >> profile >> key >> precision >> key >> state_source >> key >> schedule >> key >>
+      duration >> key >> controllers >> key >> configs;
   if (!in || !read_double(duration, s.duration_s)) return false;
   s.profile = profile == "ideal" ? DrawProfile::kIdeal : DrawProfile::kRealistic;
   if (precision != "double" && precision != "float" && precision != "fixed") return false;
   s.precision = precision == "double" ? Precision::kDouble : (precision == "fixed" ? Precision::kFixed : Precision::kFloat);
   if (state_source != "truth" && state_source != "estimator") return false;
   s.state_source = state_source == "estimator" ? StateSource::kEstimator : StateSource::kTruth;
+  if (schedule != "position-first" && schedule != "position-deferred") return false;
+  s.position_loop_deferred = schedule == "position-deferred";
   s.controllers.clear();
   std::istringstream cs(controllers);
   for (std::string name; std::getline(cs, name, ',');) {

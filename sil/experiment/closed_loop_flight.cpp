@@ -360,8 +360,9 @@ RunSummary fly_as(const FlightSpec& spec) {
       const fc::VehicleState<double> sensed = vehicle.measure();
       measured = spec.through_can_codec ? codec.state(sensed, k) : cast_state_from_host<T>(sensed);
     }
-    const fc::RotorCommand<T> command =
-        controller->tick(measured, reference_for_controller.sample(from_host_double<T>(t_s)));
+    const fc::PositionReference<T> sampled = reference_for_controller.sample(from_host_double<T>(t_s));
+    const fc::RotorCommand<T> command = spec.position_loop_deferred ? controller->tick_position_deferred(measured, sampled)
+                                                                    : controller->tick(measured, sampled);
 
     fc::RotorCommand<double> applied;
     if constexpr (fc::math::kIsFixed<T>) {

@@ -72,6 +72,9 @@ struct FlightSpec {
   /// With through_can_codec: the classic three-frame state transfer instead of the
   /// single-frame CAN FD one (the SIL's default).
   bool classic_state_codec = false;
+  /// The flight image's order of a position tick (FlightController::tick_position_deferred():
+  /// the attitude loop first, the new setpoint from the next tick) instead of tick()'s.
+  bool position_loop_deferred = false;
   std::string csv_path;            ///< empty = no CSV.
   StateSource state_source = StateSource::kTruth;
   /// The pose latency the estimator compensates, ms; < 0: the pose model's own (a

@@ -30,6 +30,7 @@ struct Options {
   sil::TorqueDisturbanceReading torque_reading = sil::TorqueDisturbanceReading::kTorque;
   bool through_can_codec = false;
   bool classic_state_codec = false;
+  bool position_loop_deferred = false;
   sil::FlightSpec scenario;  ///< --config and the scenario options, copied into every run
 };
 
@@ -40,7 +41,9 @@ void usage() {
       "                        [--feasible-h HX,HY,HZ] [--tilt-limit-deg DEG] [--duration S]\n"
       "                        [--log-every TICKS (0 = no CSV)] [--torque-reading torque|angular-acceleration]\n"
       "                        [--through-can-codec]  (state, or RawIMU + MocapPose on the estimate, and commands through the SIL's CAN codecs)\n"
-      "                        [--through-classic-can-codec]  (the same with the classic three-frame state)");
+      "                        [--through-classic-can-codec]  (the same with the classic three-frame state)\n"
+      "                        [--schedule position-first|position-deferred]  (a position tick's order: tick()'s,\n"
+      "                                 or the STM32F405 image's, the new setpoint one tick later)");
   std::fputs(sil::scenario_option_usage(), stdout);
 }
 
@@ -70,6 +73,9 @@ bool parse(int argc, char** argv, Options& o) {
     if (a == "--through-can-codec" || a == "--through-classic-can-codec") {
       o.through_can_codec = true;
       o.classic_state_codec = a == "--through-classic-can-codec";
+    } else if (a == "--schedule") {
+      if (v != "position-first" && v != "position-deferred") return false;
+      o.position_loop_deferred = v == "position-deferred";
     } else if (a == "--out") {
       o.out_dir = v;
     } else if (a == "--controllers") {
@@ -165,6 +171,7 @@ int main(int argc, char** argv) {
         r.spec.log_every_ticks = o.log_every;
         r.spec.through_can_codec = o.through_can_codec;
         r.spec.classic_state_codec = o.classic_state_codec;
+        r.spec.position_loop_deferred = o.position_loop_deferred;
         r.csv_name = std::string(fc::position_law_name(controller)) + "_" + sil::precision_name(precision) + "_" +
                      sil::envelope_name(env) + ".csv";
         if (o.log_every > 0) r.spec.csv_path = o.out_dir + "/" + r.csv_name;

@@ -72,8 +72,9 @@ bool write_summary_json(const std::string& path, double duration_s, const std::v
     put_json_string(f, r.csv_name);
     std::fprintf(f, ",\n   \"envelope_h\": ");
     put_array(f, r.spec.decay_rates_1_s);
-    std::fprintf(f, ", \"tilt_limit_deg\": %.3g, \"through_can_codec\": %s, \"state_codec\": \"%s\", \"torque_reading\": \"%s\",\n   \"max_abs_err_window_m\": ",
-                 r.spec.tilt_limit_deg, r.spec.through_can_codec ? "true" : "false",
+    std::fprintf(f, ", \"tilt_limit_deg\": %.3g, \"schedule\": \"%s\", \"through_can_codec\": %s, \"state_codec\": \"%s\", \"torque_reading\": \"%s\",\n   \"max_abs_err_window_m\": ",
+                 r.spec.tilt_limit_deg, r.spec.position_loop_deferred ? "position-deferred" : "position-first",
+                 r.spec.through_can_codec ? "true" : "false",
                  !r.spec.through_can_codec ? "none" : r.spec.classic_state_codec ? "classic" : "fd",
                  r.spec.scenario.disturbances.torque_reading == TorqueDisturbanceReading::kTorque ? "torque"
                                                                                          : "angular-acceleration");

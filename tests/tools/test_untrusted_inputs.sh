@@ -45,6 +45,9 @@ refused() {  # refused NAME COMMAND...: exit status 2 wanted
 }
 refused "fc_node refuses --flight bogus" "$build/firmware/app/linux/fc_node" --flight bogus --out "$work/o"
 refused "fc_node refuses --state-source bogus" "$build/firmware/app/linux/fc_node" --state-source bogus --out "$work/o"
+refused "fc_node refuses --schedule bogus" "$build/firmware/app/linux/fc_node" --schedule bogus --out "$work/o"
+refused "fc_node refuses --boot-faults on the self-arming paper experiment" "$build/firmware/app/linux/fc_node" --flight paper-experiment --boot-faults both --out "$work/o"
+refused "helix_experiment refuses --schedule bogus" "$build/sil/experiment/helix_experiment" --schedule bogus --out "$work/o"
 refused "fc_node refuses --estimator-latency-ms 33 (beyond the filter's 32 ms)" "$build/firmware/app/linux/fc_node" --estimator-latency-ms 33 --out "$work/o"
 refused "fc_node refuses --precision fixed for the commanded flight (no fixed-point mode machine flown)" "$build/firmware/app/linux/fc_node" --precision fixed --out "$work/o"
 refused "fc_node refuses --precision fixed on the estimator (no fixed-point estimator)" "$build/firmware/app/linux/fc_node" --precision fixed --flight paper-experiment --state-source estimator --out "$work/o"

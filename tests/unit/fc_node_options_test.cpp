@@ -69,5 +69,19 @@ TEST(FcNodeOptions, BootFaultsStandInForAFaultedBoardOnCommandedFlightsOnly) {
   EXPECT_TRUE(parse({"--flight", "paper-experiment", "--boot-faults", "none"}, o));
 }
 
+TEST(FcNodeOptions, TheScheduleIsTicksByDefaultAndTheImagesOnRequest) {
+  FcNodeOptions o;
+  ASSERT_TRUE(parse({}, o));
+  EXPECT_FALSE(o.position_loop_deferred);
+  FcNodeOptions deferred;
+  ASSERT_TRUE(parse({"--schedule", "position-deferred"}, deferred));
+  EXPECT_TRUE(deferred.position_loop_deferred);
+  FcNodeOptions paper;
+  ASSERT_TRUE(parse({"--flight", "paper-experiment", "--schedule", "position-deferred"}, paper));
+  EXPECT_TRUE(paper.position_loop_deferred);
+  FcNodeOptions bad;
+  EXPECT_FALSE(parse({"--schedule", "attitude-first"}, bad));
+}
+
 }  // namespace
 }  // namespace fc::app::linux_node

@@ -2,7 +2,9 @@
 // single thread): run in order on one thread, the two give the same rotor commands bit for bit,
 // over a whole commanded flight (arm, takeoff, hover, a helix, land) and a state outage, in the
 // paper's configuration and in flight() with its velocity mean over a noisy velocity; and the
-// split side starts a flight exactly when the mode machine says so.
+// split side starts a flight exactly when the mode machine says so. Both orders of a position
+// tick: the position loop first (tick(kPositionFirst)) and after the attitude loop, as the
+// image's deferred interrupt runs it (tick(kPositionDeferred)); the two orders differ.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -38,6 +40,10 @@ struct SplitRun {
   /// The split side hands the tick's own sample over, as the image did before it averaged
   /// (shows the comparison sees the mean).
   bool split_skips_mean = false;
+  /// The image's order: the split side runs the position loop after the attitude loop, the
+  /// single side is tick(kPositionDeferred) (or, with `single_position_first`, tick()).
+  bool position_deferred = false;
+  bool single_position_first = false;
 
   explicit SplitRun(const FlightControllerConfig<T>& config) {
     EXPECT_EQ(single->configure(config, FlightModeConfig<T>{}, {}), FlightApplication<T>::ConfigureResult::kOk);
@@ -62,24 +68,28 @@ struct SplitRun {
     in.link_time_us = now_us;
     in.health = healthy();
     in.command = c;
-    const auto a = single->tick(in);
+    const auto a = single->tick(in, position_deferred && !single_position_first ? LoopSchedule::kPositionDeferred
+                                                                                 : LoopSchedule::kPositionFirst);
     const FlightModeOutput<T> mode = split->update_modes(in);
     if (mode.start_flight) {
       split->start_flight();
       flight_tick = 0;
     }
+    bool position_due = false;
+    PositionInput<T> input;
     if (mode.drive == RotorDrive::kClosedLoop) {
       // The image's run_rotors(): prepare_position_input() on every closed-loop tick.
-      const bool position_due = flight_tick % divider == 0U;
-      PositionInput<T> input;
+      position_due = flight_tick % divider == 0U;
       if (split_skips_mean) {
         input = {flight_tick, in.state, mode.reference};
       } else {
         split->prepare_position_input(flight_tick, in.state, mode, position_due ? &input : nullptr);
       }
-      if (position_due) split->position_tick(input.flight_tick, input.state, input.reference);
+      if (position_due && !position_deferred) split->position_tick(input.flight_tick, input.state, input.reference);
     }
     const RotorCommand<T> b = split->attitude_tick(flight_tick, in.state, mode);
+    // The image's on_deferred_tick(), once the 1 kHz interrupt has returned.
+    if (position_due && position_deferred) split->position_tick(input.flight_tick, input.state, input.reference);
     if (mode.drive == RotorDrive::kClosedLoop) {
       ++flight_tick;
       ++closed_loop_ticks;
@@ -108,9 +118,10 @@ struct SplitRun {
 };
 
 template <typename T>
-void fly_and_compare(const FlightControllerConfig<T>& config, bool noisy_velocity = false) {
+void fly_and_compare(const FlightControllerConfig<T>& config, bool noisy_velocity = false, bool position_deferred = false) {
   SplitRun<T> r(config);
   r.noisy_velocity = noisy_velocity;
+  r.position_deferred = position_deferred;
   r.run(100);
   ASSERT_EQ(r.tick(command<T>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
   ASSERT_EQ(r.tick(takeoff_to(T(1))).command_result, CommandResult::kAccepted);
@@ -158,6 +169,27 @@ TEST(FlightApplicationSplit, SameCommandsAsTickBitForBitFlightConfigurationWithT
   FlightControllerConfig<float> c = FlightControllerConfig<float>::flight();
   ASSERT_TRUE(c.average_velocity_over_position_period);
   fly_and_compare(c, true);
+}
+
+TEST(FlightApplicationSplit, TheImagesOrderIsTickPositionDeferredBitForBit) {
+  fly_and_compare(FlightControllerConfig<double>::paper(), false, true);
+  FlightControllerConfig<float> c = FlightControllerConfig<float>::flight();
+  c.position_law = PositionLawKind::kPpcNdicHdo;  // flight_image_configuration()
+  fly_and_compare(c, true, true);
+}
+
+TEST(FlightApplicationSplit, TheTwoOrdersFlyDifferently) {
+  // The image's order against tick(): the same until the closed loop starts, then each new
+  // setpoint reaches the attitude loop one tick later, so the commands part.
+  SplitRun<float> r(FlightControllerConfig<float>::flight());
+  r.position_deferred = true;
+  r.single_position_first = true;
+  r.run(100);
+  ASSERT_EQ(r.tick(command<float>(CommandKind::kArm)).command_result, CommandResult::kAccepted);
+  EXPECT_EQ(r.mismatches, 0U);  // no closed loop yet
+  ASSERT_EQ(r.tick(takeoff_to(1.0F)).command_result, CommandResult::kAccepted);
+  r.run(2000);
+  EXPECT_GT(r.mismatches, 1000U);
 }
 
 /// flight() on the noisy velocity: arm, take off, 5 s of flight.

@@ -65,6 +65,9 @@ class CommandedProgram {
     return ok;
   }
 
+  /// --schedule: a position tick in tick()'s order or the flight image's.
+  void set_schedule(LoopSchedule schedule) { schedule_ = schedule; }
+
   /// --boot-faults: what the board's boot would have found, pending until acknowledged.
   void set_boot_faults(bool fault_record_pending, bool watchdog_reset_unacknowledged) {
     boot_fault_record_ = fault_record_pending;
@@ -152,7 +155,7 @@ class CommandedProgram {
     mi.health = health_;
     const FlightMode before = app_.machine().mode();
     const FlightModeCounters counters_before = app_.machine().counters();
-    const typename FlightApplication<T>::TickResult r = app_.tick(mi);
+    const typename FlightApplication<T>::TickResult r = app_.tick(mi, schedule_);
     if (r.mode.acknowledge_boot_faults) set_boot_faults(false, false);
     TickOutput out;
     for (std::size_t i = 0; i < 4; ++i) out.command.rotor_speed_rad_s[i] = node_scalar_to_float(r.command.rotor_speed_rad_s[i]);
@@ -376,6 +379,7 @@ class CommandedProgram {
   std::uint32_t overflows_before_restarts_ = 0, heartbeats_before_restarts_ = 0;
   FlightStatusCode status_{};
   std::uint64_t position_divider_ = 5;
+  LoopSchedule schedule_ = LoopSchedule::kPositionFirst;
   std::uint64_t closed_loop_tick_ = 0, closed_loop_ticks_ = 0, ticks_ = 0;
   std::uint32_t mode_log_dropped_ = 0;
   std::array<Answer, 128> answers_{};

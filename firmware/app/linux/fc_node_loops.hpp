@@ -86,6 +86,9 @@ int FcNode<T>::run() {
   // invalid one is flown by nobody: the node runs and refuses to arm (parameters-invalid).
   bool configured = true;
   if (commanded()) commanded_.set_boot_faults(options_.boot_fault_record, options_.boot_watchdog_reset);
+  const LoopSchedule schedule = options_.position_loop_deferred ? LoopSchedule::kPositionDeferred : LoopSchedule::kPositionFirst;
+  commanded_.set_schedule(schedule);
+  paper_.set_schedule(schedule);
   if (commanded() && params_.enabled()) {
     if (!NodeParameters<T>::kSupported) {
       (void)std::fprintf(stderr, "fc_node: --param-store needs a float or double controller\n");

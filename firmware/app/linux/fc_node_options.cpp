@@ -12,6 +12,7 @@ void print_fc_node_usage() {
             "               [--flight commanded|paper-experiment] [--out DIR]\n"
             "               [--state-source truth|estimator] [--estimator-latency-ms MS]\n"
             "               [--param-store PATH] [--boot-faults none|fault-record|watchdog-reset|both]\n"
+            "               [--schedule position-first|position-deferred]\n"
             "  --flight commanded (default): the mode machine flies what FlightCommand frames from the\n"
             "      ground station (node 100) command; NodeStatus at 1 Hz carries the mode.\n"
             "  --flight paper-experiment: the paper's experiment (arms itself after 0.5 s of state and\n"
@@ -27,6 +28,9 @@ void print_fc_node_usage() {
             "  --boot-faults (commanded only): stand in for a board whose earlier run left a fault record,\n"
             "      a watchdog reset, or both: every arm is refused for it until an acknowledge-faults\n"
             "      command is accepted (default none: Linux has neither).\n"
+            "  --schedule position-deferred: a position tick in the STM32F405 image's order (the attitude\n"
+            "      loop on the setpoint it has, then the position loop; its setpoint flies from the next\n"
+            "      tick); default position-first (the position loop first, as in process by default).\n"
             "  --precision fixed: the controller in Q31.32 fixed point (docs/fixed-point.md); flies\n"
             "      --flight paper-experiment on --state-source truth only (the mode machine and the\n"
             "      estimator have no fixed-point build yet).");
@@ -64,6 +68,9 @@ bool parse_fc_node_options(int argc, char** argv, FcNodeOptions& o) {
           o.boot_fault_record = v == "fault-record" || v == "both";
           o.boot_watchdog_reset = v == "watchdog-reset" || v == "both";
           boot_faults_given = v != "none";
+        } else if (name == "--schedule") {
+          if (v != "position-first" && v != "position-deferred") return false;
+          o.position_loop_deferred = v == "position-deferred";
         } else if (name == "--param-store") {
           if (v.empty()) return false;
           o.param_store = std::string(v);

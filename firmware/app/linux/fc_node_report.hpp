@@ -47,10 +47,10 @@ bool FcNode<T>::write_json() {
                options_.use_fixed ? "fixed" : (options_.use_double ? "double" : "float"),
                options_.interface_name.c_str());
   (void)std::fprintf(f, " \"flight\": \"%s\", \"controller\": \"ppc-ndic-hdo\", \"config\": \"%s\", \"envelope\": \"feasible\","
-               " \"duration_s\": %.3f, \"ended_by\": \"%s\",\n",
+               " \"schedule\": \"%s\", \"duration_s\": %.3f, \"ended_by\": \"%s\",\n",
                flight_program_name(options_.program),
-               !options_.param_store.empty() ? "parameters" : (options_.flight_config ? "flight" : "paper"), options_.duration_s,
-               ended_by_);
+               !options_.param_store.empty() ? "parameters" : (options_.flight_config ? "flight" : "paper"),
+               options_.position_loop_deferred ? "position-deferred" : "position-first", options_.duration_s, ended_by_);
   if (commanded()) {
     commanded_.write_json(f);
     (void)std::fprintf(f, " \"get_node_info\": {\"requests\": %llu, \"responses\": %llu},\n",

@@ -44,6 +44,8 @@ class PaperExperimentProgram {
     position_divider_ = static_cast<std::uint64_t>(config.position_divider);
     return controller_.configure(config) == FlightController<T>::ConfigureResult::kOk;
   }
+  /// --schedule: a position tick in tick()'s order or the flight image's.
+  void set_schedule(LoopSchedule schedule) { schedule_ = schedule; }
 
   /// One 1 kHz tick at now_us on `in` (the newest valid sample and its time on the same clock).
   /// on_flight_start(VehicleState<T>&) is called when a flight starts on this tick, after
@@ -71,7 +73,9 @@ class PaperExperimentProgram {
         if (first_arm_wall_us_ == 0) first_arm_wall_us_ = clock_.now_us();
       }
       const T t = node_scalar_from_double<T>(static_cast<double>(flight_tick_) * 0.001);
-      const RotorCommand<T> c = controller_.tick(s, helix_.sample(t));
+      const RotorCommand<T> c = schedule_ == LoopSchedule::kPositionDeferred
+                                    ? controller_.tick_position_deferred(s, helix_.sample(t))
+                                    : controller_.tick(s, helix_.sample(t));
       for (std::size_t i = 0; i < 4; ++i) command.rotor_speed_rad_s[i] = node_scalar_to_float(c.rotor_speed_rad_s[i]);
       if (flight_tick_ % position_divider_ == 0) {
         // The state this tick used is the newest valid sample (in lockstep also when this
@@ -155,6 +159,7 @@ class PaperExperimentProgram {
   ArmingStateMachine arming_{};
   const HelixTrajectory<T> helix_{};
   std::uint64_t position_divider_ = 5;
+  LoopSchedule schedule_ = LoopSchedule::kPositionFirst;
   std::uint64_t sample_time_us_ = 0;
   std::uint64_t flight_tick_ = 0;
   bool flying_ = false;
