@@ -125,8 +125,9 @@ class FlightController {
   /// The same tick in the flight image's order (LoopSchedule::kPositionDeferred): the
   /// attitude loop on the setpoint it has, then, on a position tick, the position loop on
   /// the same inputs tick() gives it; its setpoint flies from the next tick, one tick later
-  /// than tick()'s. What the image's two interrupts do when the deferred run finishes within
-  /// its 1 ms (the image counts a run that does not: position_overruns).
+  /// than tick()'s. What the image's two interrupts do when the deferred run finishes before
+  /// the next 1 kHz tick (a run still busy when the next position run is due is counted,
+  /// position_overruns; one that ends later than the next tick but within the period is not).
   RotorCommand<T> tick_position_deferred(const VehicleState<T>& state, const PositionReference<T>& reference);
 
   /// The 200 Hz position loop, run for 1 kHz tick index `tick`; publishes the setpoint.

@@ -61,7 +61,7 @@ enum class CommandKind : std::uint8_t {
   kGoTo,            ///< fly rest-to-rest to `position_m` (absolute), then hover there
   kStartReference,  ///< start `reference` (a guidance kind) from the hover point
   kLand,
-  /// Disarmed only: the operator has read the boot's fault record and seen its watchdog reset
+  /// Disarmed only (rotors stopped): the operator has read the boot's fault record and seen its watchdog reset
   /// (appended after kLand: the codes on the bus stay those of the earlier releases). Clears the
   /// pre-arm refusals kFaultRecordUnread and kWatchdogResetUnacknowledged until the next fault.
   kAcknowledgeBootFaults,

@@ -62,7 +62,7 @@ std::uint64_t s_to_us(T seconds) {
 /// Boot and system health for the pre-arm checks. The defaults refuse: a caller that does not
 /// report its health cannot arm.
 struct HealthInputs {
-  bool fault_record_unread = true;            ///< the previous run's fault record not yet read
+  bool fault_record_unread = true;            ///< a recorded fault (of any earlier run) not yet acknowledged
   bool crystal_running = false;               ///< the system clock runs from the crystal (HSE)
   bool watchdog_reset_unacknowledged = true;  ///< a watchdog reset since the last acknowledge
   bool parameters_valid = false;              ///< the flight parameters configured

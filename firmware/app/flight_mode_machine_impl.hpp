@@ -349,8 +349,9 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       enter(FlightMode::kLand, now);
       return CommandResult::kAccepted;
     case CommandKind::kAcknowledgeBootFaults:
-      // On the ground with the rotors stopped only: an acknowledge is a person's statement
-      // that they read the record, and nothing in the air should be able to make it.
+      // Disarmed only (rotors stopped; after a kill in the air that includes a falling
+      // vehicle): an acknowledge moves nothing, and the arm after it still needs every
+      // pre-arm check, level and still included.
       if (mode_ != FlightMode::kDisarmed) return CommandResult::kWrongMode;
       ++counters_.boot_fault_acknowledges;
       boot_faults_acknowledged_now_ = true;

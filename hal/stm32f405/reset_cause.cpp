@@ -25,7 +25,7 @@ ResetCause take_reset_cause() {
   return c;
 }
 
-void acknowledge_watchdog_resets() { acknowledge(g_watchdog_latch); }
+void acknowledge_watchdog_resets() { acknowledge_latch(g_watchdog_latch); }
 
 void system_reset() {
   asm volatile("dsb" ::: "memory");  // the latches' stores reach SRAM first

@@ -37,7 +37,7 @@ constexpr std::uint32_t note_boot(WatchdogResetLatch& l, bool watchdog_reset) {
 }
 
 /// The operator's acknowledge: no watchdog reset outstanding from now on.
-constexpr void acknowledge(WatchdogResetLatch& l) {
+constexpr void acknowledge_latch(WatchdogResetLatch& l) {
   l = WatchdogResetLatch{kWatchdogLatchMagic, ~kWatchdogLatchMagic, 0U};
 }
 

@@ -144,6 +144,47 @@ TEST(CommandedProgramEsc, BootFaultsRefuseUntilAcknowledgedAndARestartIsNoAcknow
   EXPECT_EQ(r.command(CommandKind::kArm), CommandResult::kAccepted);
 }
 
+// --schedule position-deferred reaches the flight: the same inputs in the two orders give the
+// same commands until the closed loop starts, then different ones.
+TEST(CommandedProgramEsc, TheImagesScheduleIsAppliedToTheCommandedFlight) {
+  Rig first;
+  Rig deferred;
+  deferred.program.set_schedule(LoopSchedule::kPositionDeferred);
+  RotorCommand<float> a{}, b{};
+  std::uint32_t differing_ticks = 0;
+  const auto tick_both = [&](int ms) {
+    for (int i = 0; i < ms; ++i) {
+      for (Rig* r : {&first, &deferred}) {
+        if (r->now_us % 25'000 == 0) r->esc_status(static_cast<std::uint8_t>((r->now_us / 25'000) % 4));
+        StateInput<float> in;
+        in.has_state = true;
+        in.time_us = r->now_us;
+        (r == &first ? a : b) = r->program.tick(r->now_us, in, r->log, r->mode_log).command;
+        r->now_us += 1000;
+      }
+      differing_ticks += a.rotor_speed_rad_s != b.rotor_speed_rad_s ? 1U : 0U;
+    }
+  };
+  tick_both(300);
+  ASSERT_EQ(first.command(CommandKind::kArm), CommandResult::kAccepted);
+  ASSERT_EQ(deferred.command(CommandKind::kArm), CommandResult::kAccepted);
+  FlightCommand<double> takeoff;
+  takeoff.kind = CommandKind::kTakeoff;
+  takeoff.height_m = 1.0;
+  for (Rig* r : {&first, &deferred}) {
+    ASSERT_TRUE(r->program.offer_frame(protocol::encode_flight_command(
+                                           to_flight_command_message(takeoff, protocol::kFlightControllerNodeId),
+                                           r->command_tid, protocol::kGroundStationNodeId),
+                                       r->now_us));
+  }
+  tick_both(1);
+  EXPECT_EQ(differing_ticks, 0U);  // nothing flown in closed loop yet
+  tick_both(500);
+  // At least on each of the 100 position ticks: there tick()'s order flies the new setpoint,
+  // the image's the one before.
+  EXPECT_GE(differing_ticks, 100U);
+}
+
 // A node started at a later time on its clock (lockstep: a process restarted mid-flight sees
 // the plant's sample time): its uptime starts at 0 there and counts whole seconds from it,
 // however long the clock ran before; a second start changes nothing.

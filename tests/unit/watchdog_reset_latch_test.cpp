@@ -37,7 +37,7 @@ TEST(WatchdogResetLatch, LaterCleanResetsDoNotClearIt) {
 TEST(WatchdogResetLatch, AnAcknowledgeClearsItUntilTheNextWatchdogReset) {
   WatchdogResetLatch l = garbage();
   (void)note_boot(l, true);
-  acknowledge(l);
+  acknowledge_latch(l);
   EXPECT_TRUE(latch_valid(l));
   EXPECT_EQ(note_boot(l, false), 0U);
   EXPECT_EQ(note_boot(l, true), 1U);

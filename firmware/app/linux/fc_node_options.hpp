@@ -33,12 +33,13 @@ struct FcNodeOptions : fc::hal::linux_host::SilNodeOptions {
   FlightProgram program = FlightProgram::kCommanded;
   StateSource state_source = StateSource::kTruth;  ///< estimator: estimator_state_source.hpp
   double estimator_latency_ms = 5.0;               ///< the pose latency the estimator compensates
-  /// --boot-faults: the board faults fc_node stands in for (Linux has none), commanded only.
+  /// --boot-faults: the board faults fc_node stands in for (Linux has none), commanded only:
+  /// a fault record pending and a watchdog reset unacknowledged, each until acknowledge-faults.
   bool boot_fault_record = false;
+  bool boot_watchdog_reset = false;
   /// --schedule position-deferred: a position tick in the STM32F405 image's order (the
   /// attitude loop first, the new setpoint from the next tick; flight_application.hpp).
   bool position_loop_deferred = false;
-  bool boot_watchdog_reset = false;
   std::string param_store;  ///< --param-store PATH: parameters from/to this file (fc_node_parameters.hpp); empty: none
 };
 

@@ -10,6 +10,9 @@
 //    timing are built for).
 //  - watchdog_reset_unacknowledged: an IWDG or WWDG reset since the last acknowledge-faults
 //    (counted across resets, hal/stm32f405/watchdog_reset_latch.hpp).
+//  Both live in .noinit SRAM: a power cycle loses them and so counts as an acknowledge. Keeping
+//  them through one needs the backup SRAM on VBAT or a flash word, which this board does not
+//  assume.
 //  - parameters_valid: the flight application configured.
 //  - escs_reporting, esc_errors_steady: from the ESCs' esc.Status (esc_status_link.hpp).
 #pragma once
