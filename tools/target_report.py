@@ -562,9 +562,16 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
          and run.get("ring_dropped") == 0),
     ]
     if same_code:
+        # The entries of both interrupts and the two loops must be among the compared functions
+        # (a count alone was the check before the loops were compiled -O2, which inlines more:
+        # 164 functions in both then, against more than 200 at -Os).
+        entries = ("fc::hal::on_tick(", "fc::hal::on_deferred_tick(", "fc::FlightController<float>::attitude_tick(",
+                   "fc::FlightController<float>::position_tick(")
+        missing = [e for e in entries if not any(n.startswith(e) for n in common)]
         checks.append((f"flight timing: the code counted is the flight image's: {len(common)} functions in both, the "
-                       f"same size apart from the stand-ins" + (f"; differing: {differing}" if differing else ""),
-                       len(common) > 200 and not differing))
+                       f"same size apart from the stand-ins, the interrupts' and the loops' entries among them"
+                       + (f"; differing: {differing}" if differing else "") + (f"; missing: {missing}" if missing else ""),
+                       len(common) > 100 and not differing and not missing))
     checks += [
         ("flight timing: every part measured, the worst 1 ms split into its parts, each admitting command "
          "(takeoff, goto, start-reference) judged on a split tick",

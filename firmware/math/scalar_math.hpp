@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "firmware/math/fixed_point_math.hpp"  // the same functions for fc::Q32
+#include "firmware/math/float_trigonometry.hpp"
 
 namespace fc::math {
 
@@ -18,11 +19,23 @@ template <typename T>
 concept FloatingScalar = std::is_same_v<T, float> || std::is_same_v<T, double>;
 
 // --- Trigonometry ---------------------------------------------------------------
+// The Cortex-M4F images take sin, cos and tan of a float from float_trigonometry.hpp
+// (newlib's reduction costs 3 kB of flash there); the host keeps its libm, so every figure
+// measured on the host stays as it was. The emulated flights compare the two
+// (docs/target.md: the emulated helix against the host float build).
+#if defined(FC_MATH_OWN_FLOAT_TRIG)
+// Inlined so that each call site sees the `const` reduction (float_trigonometry.hpp) and the
+// sin and cos of one angle share it.
+[[gnu::always_inline]] inline float sin(float x) { return float_sin(x); }
+[[gnu::always_inline]] inline float cos(float x) { return float_cos(x); }
+[[gnu::always_inline]] inline float tan(float x) { return float_tan(x); }
+#else
 inline float sin(float x) { return std::sin(x); }
-inline double sin(double x) { return std::sin(x); }
 inline float cos(float x) { return std::cos(x); }
-inline double cos(double x) { return std::cos(x); }
 inline float tan(float x) { return std::tan(x); }
+#endif
+inline double sin(double x) { return std::sin(x); }
+inline double cos(double x) { return std::cos(x); }
 inline double tan(double x) { return std::tan(x); }
 inline float asin(float x) { return std::asin(x); }
 inline double asin(double x) { return std::asin(x); }

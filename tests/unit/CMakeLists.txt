@@ -31,13 +31,14 @@ add_executable(core_tests
   reference_kind_test.cpp
   reference_trajectory_test.cpp
   rotor_mixer_test.cpp
+  float_trigonometry_test.cpp
   scalar_math_test.cpp
   thrust_vector_inversion_test.cpp
   velocity_averaging_test.cpp
   yaw_wrap_test.cpp
 )
 target_link_libraries(core_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
-# GoogleTest and Eigen parsed once for the 29 units, not once per unit (docs/reliability.md
+# GoogleTest and Eigen parsed once for the 30 units, not once per unit (docs/reliability.md
 # section 7: precompiling them costs about 7 s of CPU, each unit then compiles 0.6-2 s
 # faster). Not for protocol_tests: with GoogleTest precompiled, GCC 12 at -O3 reports a false
 # -Warray-bounds inside libstdc++ in mocap_pose_test.cpp, an error with -Werror (without the

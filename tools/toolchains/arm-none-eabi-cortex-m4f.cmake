@@ -15,8 +15,10 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(FC_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
 set(CMAKE_C_FLAGS_INIT "${FC_CPU_FLAGS} -ffunction-sections -fdata-sections")
 # No exceptions, no RTTI, no thread-safe statics (no locks on a bare-metal target).
+# FC_MATH_OWN_FLOAT_TRIG: sin, cos and tan of a float from firmware/math/float_trigonometry.hpp,
+# not newlib's (whose large-argument reduction is 3 kB of the 64 KiB image).
 set(CMAKE_CXX_FLAGS_INIT
-    "${FC_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
+    "${FC_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -DFC_MATH_OWN_FLOAT_TRIG")
 set(CMAKE_ASM_FLAGS_INIT "${FC_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${FC_CPU_FLAGS} -nostartfiles -specs=nano.specs -Wl,--gc-sections")
 

@@ -11,7 +11,7 @@ set(FC_STACK_INFO -fstack-usage -fcallgraph-info=su)
 # per image (as a source of each, so the images keep their link order); the timing image's copy,
 # vehicle_state_input_stm32f405, has the same source and flags (tools/target_report.py checks that
 # every function it shares with the flight image has the same size).
-add_library(flight_loops_stm32f405 OBJECT flight_loops.cpp)
+add_library(flight_loops_stm32f405 OBJECT flight_loops.cpp flight_boot.cpp)
 add_library(flight_app_stm32f405 OBJECT image_main.cpp)
 add_library(vehicle_state_input_stm32f405 OBJECT vehicle_state_input.cpp)
 foreach(lib flight_loops_stm32f405 flight_app_stm32f405 vehicle_state_input_stm32f405)
@@ -19,14 +19,18 @@ foreach(lib flight_loops_stm32f405 flight_app_stm32f405 vehicle_state_input_stm3
   target_link_libraries(${lib} PRIVATE fc_core fc_protocol fc_warnings)
   target_compile_options(${lib} PRIVATE ${FC_STACK_INFO})
 endforeach()
-# The flight application for size: at -O3 the image was 61 kB, beyond what leaves room for the
-# estimator tools/target projects into the 64 KiB budget (README.md "Size"). The controller's
-# loops, instantiated in flight_loops.cpp, are -Os here too (the emulated helix, profiles and
-# estimator images measure the core's -O3 copies; emulated_flight_timing counts these).
-set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+# The interrupts' work for speed, the boot for size: flight_loops.cpp (the mode machine, the
+# references and the controller's loops it instantiates) at -O2, flight_boot.cpp (the
+# constructors and configure() it instantiates) at -Os. At -O3 the image was 61 kB, beyond what
+# leaves room for the estimator tools/target projects into the 64 KiB budget; at -O2 with newlib's
+# sinf/cosf it was too (README.md "Size", docs/target.md "The 1 kHz path for speed"). The
+# emulated helix, profiles and estimator images measure the core's -O3 copies;
+# emulated_flight_timing counts these.
+set_source_files_properties(flight_loops.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+set_source_files_properties(flight_boot.cpp PROPERTIES COMPILE_OPTIONS "-Os")
 # At -Os GCC calls Eigen's per-coefficient helpers out of line (EIGEN_STRONG_INLINE is plain
-# `inline` on GCC): forced inline here, the loops are both faster and smaller (README "Timing").
-set_source_files_properties(flight_loops.cpp PROPERTIES
+# `inline` on GCC): forced inline in both files (one definition of each helper in the image).
+set_source_files_properties(flight_loops.cpp flight_boot.cpp PROPERTIES
   COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 # The boot and the transmit glue for size; the receivers' per-frame glue (state, command,
 # esc.Status: up to 16 frames per 1 ms) at -O3, +384 B over -Os (README "Timing").

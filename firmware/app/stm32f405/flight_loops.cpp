@@ -5,16 +5,17 @@
 
 #include "firmware/app/arming_status_schedule.hpp"
 #include "firmware/app/stm32f405/flight_status.hpp"
-#include "firmware/app/stm32f405/static_object.hpp"
+#include "firmware/app/stm32f405/flight_loops_shared.hpp"
 #include "firmware/app/stm32f405/triple_buffer.hpp"
 #include "firmware/app/stm32f405/vehicle_link.hpp"
 #include "hal/interfaces/tick_source.hpp"
 #include "hal/stm32f405/tick_timer.hpp"
 #include "hal/stm32f405/watchdog.hpp"
 
-// This file is compiled for size (-Os, CMakeLists.txt; README.md "Size"): the mode machine, the
-// references, the boot's configuration and the controller's loops it instantiates here (their
-// weak definitions are the ones the image links, before the core's -O3 copies).
+// This file is compiled for speed (-O2, CMakeLists.txt; README.md "Size"): the two interrupts'
+// work, with the mode machine, the references and the controller's loops it instantiates here
+// (their weak definitions are the ones the image links, before the core's -O3 copies). What
+// runs once at boot (the configuration, the constructors) is flight_boot.cpp's, at -Os.
 
 namespace fc::app {
 namespace {
@@ -24,22 +25,18 @@ namespace hal = fc::hal::stm32f405;
 /// What the 1 kHz side hands the position loop (FlightApplication::prepare_position_input).
 using PositionRequest = PositionInput<float>;
 
-__attribute__((section(".ccm_bss"))) StaticObject<FlightApplication<float>> g_app;
-__attribute__((section(".ccm_bss"))) StaticObject<FlightControllerConfig<float>> g_config;
-/// FlightModeConfig's defaults, a constant in flash (no code builds it).
-constexpr FlightModeConfig<float> kModeConfig{};
-__attribute__((section(".ccm_bss"))) StaticObject<ReferenceTrajectory<float>::Params> g_reference_shapes;
+using loops_detail::g_app;
+using loops_detail::g_configured;
+using loops_detail::g_position_divider;
 // Not in .ccm_bss: its constant initialiser (slot indices 0, 1, 2) must be loaded.
 TripleBuffer<PositionRequest> g_position_request;
 // The tick's inputs and the machine's output: 1 kHz interrupt only; static, not on its stack.
 FlightModeInputs<float> g_inputs;
 FlightModeOutput<float> g_mode;
 
-bool g_configured = false;  // written before the tick starts
 bool g_flying = false;          ///< a closed-loop flight has started and the controller flies it
 bool g_start_pending = false;   ///< the machine started a flight; waiting for the position run to finish
 std::uint64_t g_flight_tick = 0;  ///< ticks since the flight started (the controller's clock)
-std::uint32_t g_position_divider = 5;
 /// g_flight_tick mod g_position_divider, kept by counting: a 64-bit `%` is a call to
 /// __aeabi_uldivmod on the Cortex-M4 (about 100 instructions every tick).
 std::uint32_t g_position_phase = 0;
@@ -150,23 +147,6 @@ bool loops_alive(const FlightModeOutput<float>& mode) {
 }  // namespace
 
 FlightImageStatus g_flight_status;
-
-FlightControllerConfig<float> flight_image_configuration() {
-  FlightControllerConfig<float> config = FlightControllerConfig<float>::flight();
-  config.position_law = PositionLawKind::kPpcNdicHdo;
-  return config;
-}
-
-FlightApplication<float>::ConfigureResult prepare_flight_loops() {
-  FlightApplication<float>& app = g_app.construct();
-  // The configurations (several hundred bytes each) are built in static storage, not on the
-  // start-up stack: the static stack bound stacks every interrupt level on top of it.
-  const FlightControllerConfig<float>& config = g_config.construct_from(flight_image_configuration);
-  const auto result = app.configure(config, kModeConfig, g_reference_shapes.construct());
-  g_position_divider = static_cast<std::uint32_t>(config.position_divider);
-  g_configured = result == FlightApplication<float>::ConfigureResult::kOk;
-  return result;
-}
 
 const FlightApplication<float>& flight_application() { return g_app.get(); }
 const FlightModeOutput<float>& last_mode_output() { return g_mode; }
