@@ -111,7 +111,8 @@ class ReferenceTrajectory {
 
   /// Up to this |w t| kPaperHelix is HelixTrajectory::sample() itself (what every recorded
   /// experiment flew); 128 rad is 256 s of the paper's helix, below the 201 rad (2^7 pi / 2)
-  /// from which newlib's sinf/cosf leave their cheap argument reduction. At the switch the two
+  /// from which newlib's sinf/cosf leave their cheap argument reduction (the M4F images use
+  /// firmware/math/float_trigonometry.hpp, exact to 1e-7 up to 8 192 rad). At the switch the two
   /// differ by the rounding of w t only (float: ulp(128) = 7.6e-6 rad, under 8 um on the 1 m
   /// radius).
   static constexpr double kPaperHelixExactPhaseRad = 128.0;

@@ -4,9 +4,9 @@
 //
 // Why not newlib's sinf/cosf/tanf: for a large argument they reduce with the Payne-Hanek
 // method, whose table and routines (__kernel_rem_pio2f, __ieee754_rem_pio2f, two_over_pi)
-// are 3 kB of the flight image's 64 KiB, and a medium argument (|x| > pi/4) takes their
-// general reduction too. The firmware's angles are wrapped and its reference phases kept
-// within a period, so a Cody-Waite reduction in float covers every argument it forms.
+// are 4 kB with their kernels of the flight image's 64 KiB. The firmware's angles are wrapped
+// and its reference phases kept below 128 rad (ReferenceTrajectory), so a Cody-Waite reduction
+// in float covers every argument it forms.
 //
 // Method (Cephes sinf/cosf, S. L. Moshier): the octant j = the even integer at or just above
 // |x| 4/pi; r = |x| - j pi/4 with pi/4 split into three floats (kPio4Hi has 8 significant
