@@ -128,10 +128,12 @@ endfunction()
 fc_add_timing_image(emulated_flight_timing 10)
 fc_add_timing_image(emulated_flight_timing_long 3600)
 set_target_properties(emulated_flight_timing_long PROPERTIES EXCLUDE_FROM_ALL TRUE)
-# The comparison of tools/target --long: the same mission with the same two sources compiled
-# at -O3 here (the directory's -Os property does not reach this one) instead of the image's objects.
+# The comparison of tools/target --long: the same mission with the same sources compiled at
+# -O3 here (the image directory's -O2/-Os properties do not reach this one) instead of the
+# image's objects.
 add_executable(emulated_flight_timing_o3 EXCLUDE_FROM_ALL
   ${PROJECT_SOURCE_DIR}/firmware/app/stm32f405/flight_loops.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/app/stm32f405/flight_boot.cpp
   ${PROJECT_SOURCE_DIR}/firmware/app/stm32f405/vehicle_state_input.cpp
   emulated_flight_timing.cpp $<TARGET_OBJECTS:m4f_harness> $<TARGET_OBJECTS:hal_stm32f405_startup>)
 fc_m4f_flags(emulated_flight_timing_o3)
