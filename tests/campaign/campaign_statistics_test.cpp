@@ -68,6 +68,7 @@ TEST(CampaignShardFile, RoundTripIsExact) {
   spec.duration_s = 1.0 / 3.0;
   spec.controllers = {fc::PositionLawKind::kNdicHdo, fc::PositionLawKind::kBndic};
   spec.configs = {ControllerProfile::kFlight};
+  spec.position_loop_deferred = true;  // not the default: the file must carry it
   const std::string dir = (std::filesystem::temp_directory_path() / "campaign_shard_roundtrip").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -95,6 +96,7 @@ TEST(CampaignShardFile, RoundTripIsExact) {
   std::string error;
   ASSERT_TRUE(merge_shard_directories({dir}, merged, error)) << error;
   EXPECT_EQ(merged.spec.duration_s, spec.duration_s);
+  EXPECT_TRUE(merged.spec.position_loop_deferred);
   EXPECT_TRUE(merged.spec.shard.whole());
   ASSERT_EQ(merged.flights.size(), whole.flights.size());
   for (std::size_t i = 0; i < whole.flights.size(); ++i) {
