@@ -121,18 +121,14 @@ class FlightController {
   void reset();
 
   /// One 1 kHz tick: the measured state now, the reference sampled at the same instant.
-  RotorCommand<T> tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
-    return scheduled_tick<LoopSchedule::kPositionFirst>(state, reference);
-  }
+  RotorCommand<T> tick(const VehicleState<T>& state, const PositionReference<T>& reference);
   /// The same tick in the flight image's order (LoopSchedule::kPositionDeferred): the
   /// attitude loop on the setpoint it has, then, on a position tick, the position loop on
   /// the same inputs tick() gives it; its setpoint flies from the next tick, one tick later
   /// than tick()'s. What the image's two interrupts do when the deferred run finishes before
   /// the next 1 kHz tick (a run still busy when the next position run is due is counted,
   /// position_overruns; one that ends later than the next tick but within the period is not).
-  RotorCommand<T> tick_position_deferred(const VehicleState<T>& state, const PositionReference<T>& reference) {
-    return scheduled_tick<LoopSchedule::kPositionDeferred>(state, reference);
-  }
+  RotorCommand<T> tick_position_deferred(const VehicleState<T>& state, const PositionReference<T>& reference);
 
   /// The 200 Hz position loop, run for 1 kHz tick index `tick`; publishes the setpoint.
   void position_tick(std::uint64_t tick, const VehicleState<T>& state, const PositionReference<T>& reference);
@@ -168,10 +164,6 @@ class FlightController {
   const FlightControllerConfig<T>& config() const { return config_; }
 
  private:
-  /// tick() and tick_position_deferred(): one 1 kHz tick, the position loop before or after the
-  /// attitude loop on a position tick (a compile-time choice: tick() stays the code it was).
-  template <LoopSchedule Schedule>
-  RotorCommand<T> scheduled_tick(const VehicleState<T>& state, const PositionReference<T>& reference);
   Vec3<T> position_disturbance_accel() const;
 
   FlightControllerConfig<T> config_{};

@@ -176,8 +176,7 @@ void FlightController<T>::reset() {
 }
 
 template <typename T>
-template <LoopSchedule Schedule>
-RotorCommand<T> FlightController<T>::scheduled_tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
+RotorCommand<T> FlightController<T>::tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
   const std::uint64_t k = tick_count_++;
   status_.tick_count = tick_count_;
   if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
@@ -186,14 +185,24 @@ RotorCommand<T> FlightController<T>::scheduled_tick(const VehicleState<T>& state
   }
   VehicleState<T> position_state = state;
   prepare_position_state(state, &position_state);
-  if constexpr (Schedule == LoopSchedule::kPositionFirst) {
-    position_tick(k, position_state, reference);
+  position_tick(k, position_state, reference);
+  return attitude_tick(k, state, reference.yaw_rad);
+}
+
+template <typename T>
+RotorCommand<T> FlightController<T>::tick_position_deferred(const VehicleState<T>& state,
+                                                            const PositionReference<T>& reference) {
+  const std::uint64_t k = tick_count_++;
+  status_.tick_count = tick_count_;
+  if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
+    prepare_position_state(state, nullptr);
     return attitude_tick(k, state, reference.yaw_rad);
-  } else {
-    const RotorCommand<T> command = attitude_tick(k, state, reference.yaw_rad);
-    position_tick(k, position_state, reference);
-    return command;
   }
+  VehicleState<T> position_state = state;
+  prepare_position_state(state, &position_state);
+  const RotorCommand<T> command = attitude_tick(k, state, reference.yaw_rad);
+  position_tick(k, position_state, reference);
+  return command;
 }
 
 template <typename T>
