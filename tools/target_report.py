@@ -424,6 +424,7 @@ def estimator_section(d, elf, flight_flash, flight_ram, flight_stack_worst):
 TIMING_STAND_INS = (
     "fc::app::acknowledge_boot_faults()", "fc::app::board_health_facts()", "fc::app::drain_vehicle_link()",
     "fc::app::send_arming_status(", "fc::app::send_node_status(", "fc::app::send_rotor_command(", "fc::hal::image_main()",
+    "fc::app::trace_modes_decided()",
     "fc::hal::stm32f405::TickTimer::", "fc::hal::stm32f405::tick_timer()", "fc::hal::stm32f405::kick_watchdog()",
     # The vector table's handlers: the timing image links start-up's weak defaults (no HAL).
     "BusFault_Handler", "CAN1_RX0_IRQHandler", "HardFault_Handler", "MemManage_Handler", "TIM2_IRQHandler",
@@ -457,6 +458,7 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
     the issue's open finding, not a broken build. same_code=False: a comparison build of other
     code (the -O3 one), whose functions are not the flight image's; the identity check is left out."""
     parts, by_command, fields, worst_ms, run, worst_without_command = {}, {}, {}, {}, {}, {}
+    worst_loops_reference_can = {}
     for line in open(log_path, encoding="ascii", errors="replace"):
         p = line.split()
         if not p:
@@ -467,6 +469,10 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
             by_command[p[1]] = {"insn_max": int(p[2]), "at_tick": int(p[3])}
         elif p[0] == "ft_worst_without_command_ms":
             worst_without_command = {p[i]: int(p[i + 1]) for i in range(1, len(p) - 1, 2)}
+        elif p[0] == "ft_worst_loops_reference_can_ms":
+            worst_loops_reference_can = {p[i]: int(p[i + 1]) for i in range(1, len(p) - 1, 2)}
+        elif p[0] == "ft_ticks_without_decision" and len(p) == 2:
+            run["ticks_without_decision"] = int(p[1])
         elif p[0] in ("ft_worst_ms", "ft_worst_ms_tail"):
             for i in range(1, len(p) - 1, 2):
                 worst_ms[p[i]] = int(p[i + 1])
@@ -496,6 +502,9 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
     # logic and the health evaluations in (they are not separable from the reference sample).
     without_command = parts.get("total_without_command", {}).get("insn_max")
     without_modes = parts.get("total_without_modes", {}).get("insn_max")
+    # Measured on every tick since the trace point between the machine's decision and its output
+    # (trace_modes_decided()): the whole 1 ms less NodeStatus and the decision.
+    loops_reference_can = parts.get("loops_reference_can", {}).get("insn_max")
     section = {
         "image": "emulated_flight_timing (the flight image's flight_loops_stm32f405 objects, -Os), "
                  "qemu-system-arm -M netduinoplus2 -icount shift=0",
@@ -523,11 +532,20 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
         "worst_1ms_without_command_insn": without_command,
         "worst_1ms_without_command": worst_without_command,
         "loops_reference_can_insn": {
+            "measured_max": loops_reference_can,
+            "at_tick": parts.get("loops_reference_can", {}).get("at_tick"),
+            "worst_1ms": worst_loops_reference_can,
+            "measured_how": "every tick: the whole 1 ms (the receive interrupt's pushes, TIM2, EXTI0's position run) "
+                            "less NodeStatus and less the mode machine's decision (ESC and board health, the "
+                            "transitions, any admission: from board_health_facts() to the trace point "
+                            "trace_modes_decided()); the reference's sample, the answer's bookkeeping, the stamps' "
+                            "own cost and everything else stay in; maximum observed, not a bound",
             "at_least": without_modes, "at_most_on_ticks_judging_no_command": without_command,
-            "how": "at least: the worst 1 ms less NodeStatus and the whole mode machine (its reference sample with "
-                   "it), over the ticks where the machine is measured apart; at most: the worst 1 ms less NodeStatus "
-                   "of the ticks that judge no command (the mode machine's per-tick logic and the health "
-                   "evaluations in)"},
+            "how": "the bracket before the trace point, kept: at least: the worst 1 ms less NodeStatus and the whole "
+                   "mode machine (its reference sample with it), over the ticks where the machine is measured apart; "
+                   "at most: the worst 1 ms less NodeStatus of the ticks that judge no command (the mode machine's "
+                   "per-tick logic and the health evaluations in)"},
+        "budget_met_loops_reference_can": loops_reference_can is not None and loops_reference_can <= TICK_INSN_LIMIT,
         "budget_met_without_command": without_command is not None and without_command <= TICK_INSN_LIMIT,
         "code_identity": {"functions_in_both_images": len(common), "differing_beyond_the_stand_ins": differing},
         "exception_entry_exit_cycles_bound": {
@@ -560,6 +578,11 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
          frames == 8 * ticks and run.get("states") == ticks and run.get("esc_status_frames") == 4 * ticks
          and run.get("receiver_rejections") == 0 and run.get("drains_at_limit") == ticks
          and run.get("ring_dropped") == 0),
+        (f"flight timing: the mode machine's decision measured apart on every tick "
+         f"({run.get('ticks_without_decision')} ticks without the trace point), loops + reference + CAN work "
+         f"{loops_reference_can} at most, between the bracket's {without_modes} and the whole 1 ms less NodeStatus",
+         run.get("ticks_without_decision") == 0 and loops_reference_can is not None and without_modes is not None
+         and without_modes <= loops_reference_can <= parts.get("total_without_node_status", {}).get("insn_max", 0)),
     ]
     if same_code:
         # The entries of both interrupts and the two loops must be among the compared functions
@@ -594,6 +617,11 @@ def report_budget(section, label):
           f"logic in) {section['worst_1ms_without_command_insn']} instructions {verdict} the budget of "
           f"{section['budget_insn']}; loops + reference + CAN work at least "
           f"{section['loops_reference_can_insn']['at_least']} (less the whole mode machine)")
+    l = section["loops_reference_can_insn"]
+    verdict = "within" if section["budget_met_loops_reference_can"] else "EXCEEDS"
+    print(f"BUDGET {label}: loops + reference + CAN work (every tick, less NodeStatus and the mode machine's "
+          f"decision) at most {l['measured_max']} instructions (tick {l['at_tick']}, max observed) {verdict} the "
+          f"budget of {section['budget_insn']}")
 
 
 def flight_timing_only(args):

@@ -9,7 +9,7 @@
 //
 //   The split schedule (the STM32F405 image: attitude side in a 1 kHz interrupt, position loop
 //   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
-//     1 kHz: update_modes(inputs) -> start_flight() when the output says start_flight (the
+//     1 kHz: decide_modes(inputs), mode_output(inputs, decided) -> start_flight() when the output says start_flight (the
 //            caller first lets a running position_tick() finish) -> on every closed-loop
 //            tick prepare_position_input(), which on every position_divider-th one fills the
 //            PositionInput to hand to the position side -> attitude_tick(flight tick, state,
@@ -86,8 +86,12 @@ class FlightApplication {
   }
 
   // --- The split schedule (see the header).
-  /// The mode machine's tick alone.
-  FlightModeOutput<T> update_modes(const FlightModeInputs<T>& in) { return machine_.update(in); }
+  /// The mode machine's tick alone, in its two steps (FlightModeMachine::decide and
+  /// output_after): every tick calls both, in this order, on the same inputs.
+  CommandResult decide_modes(const FlightModeInputs<T>& in) { return machine_.decide(in); }
+  FlightModeOutput<T> mode_output(const FlightModeInputs<T>& in, CommandResult decided) {
+    return machine_.output_after(in, decided);
+  }
   /// A closed-loop flight starts: the controller starts fresh. No position_tick() may run meanwhile.
   void start_flight() {
     controller_.reset();

@@ -136,7 +136,14 @@ class FlightModeMachine {
     return true;
   }
 
-  FlightModeOutput<T> update(const FlightModeInputs<T>& in);
+  /// One tick: decide(), then output_after().
+  FlightModeOutput<T> update(const FlightModeInputs<T>& in) { return output_after(in, decide(in)); }
+  /// The tick's transitions alone (the conditions', then the command's), and the command's answer.
+  CommandResult decide(const FlightModeInputs<T>& in);
+  /// The tick's output after decide() on the same inputs: the drive and the reference now.
+  /// Apart so that the flight image can time the reference's sample apart from the decision
+  /// (firmware/app/stm32f405/flight_loops.cpp); every tick calls both, in this order.
+  FlightModeOutput<T> output_after(const FlightModeInputs<T>& in, CommandResult decided);
 
   FlightMode mode() const { return mode_; }
   const FlightModeCounters& counters() const { return counters_; }
@@ -205,7 +212,6 @@ class FlightModeMachine {
   std::uint64_t recovery_since_us_ = 0;
   bool start_flight_pending_ = false;
   bool braking_ = false;  ///< hover, failsafe-hold or land is still stopping the previous reference
-  bool boot_faults_acknowledged_now_ = false;  ///< apply_command() to update(): this tick's acknowledge
   BrakingOffset<T> brake_{};
   std::uint64_t brake_since_us_ = 0;
   FlightModeCounters counters_{};

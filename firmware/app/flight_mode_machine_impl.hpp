@@ -354,7 +354,6 @@ CommandResult FlightModeMachine<T>::apply_command(const FlightModeInputs<T>& in)
       // pre-arm check, level and still included.
       if (mode_ != FlightMode::kDisarmed) return CommandResult::kWrongMode;
       ++counters_.boot_fault_acknowledges;
-      boot_faults_acknowledged_now_ = true;
       return CommandResult::kAccepted;
   }
   return CommandResult::kUnknownCommand;
@@ -410,7 +409,7 @@ FlightModeOutput<T> FlightModeMachine<T>::output(const FlightModeInputs<T>& in) 
 }
 
 template <typename T>
-FlightModeOutput<T> FlightModeMachine<T>::update(const FlightModeInputs<T>& in) {
+CommandResult FlightModeMachine<T>::decide(const FlightModeInputs<T>& in) {
   CommandResult result = CommandResult::kNoCommand;
   if (in.now_us < mode_since_us_) ++counters_.time_reversals;
   if (in.command.kind == CommandKind::kKill) {
@@ -428,10 +427,15 @@ FlightModeOutput<T> FlightModeMachine<T>::update(const FlightModeInputs<T>& in) 
       ++counters_.arm_refusals[static_cast<std::size_t>(result)];
     }
   }
+  return result;
+}
+
+template <typename T>
+FlightModeOutput<T> FlightModeMachine<T>::output_after(const FlightModeInputs<T>& in, CommandResult decided) {
   FlightModeOutput<T> out = output(in);
-  out.command_result = result;
-  out.acknowledge_boot_faults = boot_faults_acknowledged_now_;
-  boot_faults_acknowledged_now_ = false;
+  out.command_result = decided;
+  out.acknowledge_boot_faults =
+      in.command.kind == CommandKind::kAcknowledgeBootFaults && decided == CommandResult::kAccepted;
   last_update_us_ = in.now_us;
   return out;
 }

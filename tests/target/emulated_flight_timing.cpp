@@ -27,7 +27,12 @@
 // and the attitude loop, which splits the tick into: drain | inputs (state, command link) |
 // modes (ESC health, the mode machine with its reference sample and any admission) |
 // attitude (the attitude loop, the position hand-over) | RawCommand encode | NodeStatus |
-// rest (ArmingStatus's schedule and, when due, its encode; watchdog kick, bookkeeping). The mission's commands are sent so that they are judged
+// rest (ArmingStatus's schedule and, when due, its encode; watchdog kick, bookkeeping). On
+// every tick the trace point trace_modes_decided() splits modes further into the decision
+// (ESC and board health, the machine's transitions, any admission) and the output (the
+// reference's sample, the answer's bookkeeping, run_rotors() up to deferred_busy()), so
+// "loops + reference + CAN work" is measured on every tick: the whole 1 ms less NodeStatus
+// and the decision. The mission's commands are sent so that they are judged
 // on position ticks, so each admission is split too. FC_TIMING_LEMNISCATE_S: how long the
 // lemniscate is flown (the long run: one hour; a periodic reference whose phase grows for the
 // whole hour, in a bounded space); FC_TIMING_HELIX_S: the helix (it climbs 0.1 m/s, and the
@@ -94,8 +99,8 @@ std::uint32_t g_unexpected_acknowledges = 0;
 
 /// Counter stamps of one tick, taken in the hooks.
 struct Marks {
-  std::uint32_t drain_in = 0, drain_out = 0, health = 0, busy = 0, tx_in = 0, tx_out = 0, status_out = 0;
-  bool busy_seen = false, status_sent = false;
+  std::uint32_t drain_in = 0, drain_out = 0, health = 0, decided = 0, busy = 0, tx_in = 0, tx_out = 0, status_out = 0;
+  bool decided_seen = false, busy_seen = false, status_sent = false;
   std::uint32_t after_frame[kDrainMaxFrames] = {};
   std::size_t frames = 0;
 };
@@ -188,6 +193,11 @@ BoardHealthFacts board_health_facts() {
 
 // The script sends no acknowledge-faults (the board is healthy): reaching this is a failed run.
 void acknowledge_boot_faults() { ++g_unexpected_acknowledges; }
+
+void trace_modes_decided() {
+  g_marks.decided = InstructionCounter::now();
+  g_marks.decided_seen = true;
+}
 
 }  // namespace fc::app
 
@@ -361,17 +371,23 @@ using fc::target::InstructionMaximum;
 struct Millisecond {
   std::uint32_t can_rx_isr = 0, drain = 0, inputs = 0, modes = 0, attitude = 0, raw_command = 0, node_status = 0,
                 rest = 0, tim2 = 0, position = 0;
+  std::uint32_t decision = 0;     ///< of modes: health, transitions, admission (every tick)
+  std::uint32_t mode_output = 0;  ///< of modes: the reference's sample and the answer's bookkeeping (split ticks)
   bool split = false;  ///< modes and attitude measured apart
   std::uint32_t total() const { return can_rx_isr + tim2 + position; }
+  /// The issue's "loops + reference + CAN work": everything but NodeStatus and the decision.
+  std::uint32_t loops_reference_can() const { return total() - node_status - decision; }
 };
 
 struct Worst {
   InstructionMaximum can_rx_isr, drain, inputs, modes, attitude, modes_and_attitude, raw_command, node_status, rest, tim2, position,
       total, total_without_node_status, total_without_command, total_without_modes;
   InstructionMaximum modes_without_command, drain_command_frame, drain_state_transfer, drain_esc_status_frames;
+  InstructionMaximum decision, decision_without_command, mode_output, loops_reference_can;
   InstructionMaximum modes_by_command[app::kCommandKindCount];
-  Millisecond worst_ms{}, worst_without_command_ms{};
-  std::uint64_t worst_ms_tick = 0, worst_without_command_tick = 0;
+  Millisecond worst_ms{}, worst_without_command_ms{}, worst_loops_reference_can_ms{};
+  std::uint64_t worst_ms_tick = 0, worst_without_command_tick = 0, worst_loops_reference_can_tick = 0;
+  std::uint64_t ticks_without_decision = 0;  ///< ticks the trace point did not split (must stay 0)
   std::uint64_t ticks = 0, position_runs = 0, split_ticks = 0, unsplit_controller_ticks = 0;
 };
 Worst g_worst;
@@ -386,7 +402,8 @@ void print_millisecond(const char* key, std::uint64_t tick, const Millisecond& m
   Line().text(key).text(" tick ").u64(tick).text(" can_rx_isr ").u64(ms.can_rx_isr).text(" drain ").u64(ms.drain)
       .text(" inputs ").u64(ms.inputs).text(" modes ").u64(ms.modes).text(" attitude ").u64(ms.attitude)
       .text(" raw_command ").u64(ms.raw_command).text(" node_status ").u64(ms.node_status).text(" rest ").u64(ms.rest)
-      .text(" position ").u64(ms.position).text(" split ").u64(ms.split ? 1U : 0U).emit();
+      .text(" position ").u64(ms.position).text(" decision ").u64(ms.decision).text(" mode_output ")
+      .u64(ms.mode_output).text(" split ").u64(ms.split ? 1U : 0U).emit();
 }
 
 void print(const char* key, const InstructionMaximum& m) {
@@ -431,9 +448,11 @@ bool fly(std::uint32_t overhead) {
     const app::FlightModeOutput<float>& out = app::last_mode_output();
     const bool controller_ran = out.drive == app::RotorDrive::kClosedLoop || out.drive == app::RotorDrive::kAttitudeHeld;
     std::uint32_t modes_and_attitude = since(mk.health, mk.tx_in, overhead);
+    if (mk.decided_seen) ms.decision = since(mk.health, mk.decided, overhead);
     if (mk.busy_seen) {
       ms.split = true;
       ms.modes = since(mk.health, mk.busy, overhead);
+      ms.mode_output = since(mk.decided, mk.busy, overhead);
       ms.attitude = since(mk.busy, mk.tx_in, overhead);
     } else if (!controller_ran) {
       ms.split = true;
@@ -466,6 +485,17 @@ bool fly(std::uint32_t overhead) {
     }
     w.inputs.add(ms.inputs, k);
     w.modes_and_attitude.add(modes_and_attitude, k);
+    if (mk.decided_seen) {
+      w.decision.add(ms.decision, k);
+      if (command.kind == app::CommandKind::kNone) w.decision_without_command.add(ms.decision, k);
+      if (ms.loops_reference_can() > w.loops_reference_can.value) {
+        w.worst_loops_reference_can_ms = ms, w.worst_loops_reference_can_tick = k;
+      }
+      w.loops_reference_can.add(ms.loops_reference_can(), k);
+    } else {
+      ++w.ticks_without_decision;
+    }
+    if (mk.busy_seen) w.mode_output.add(ms.mode_output, k);
     if (ms.split) {
       ++w.split_ticks;
       w.modes.add(ms.modes, k);
@@ -483,14 +513,10 @@ bool fly(std::uint32_t overhead) {
     w.rest.add(ms.rest, k);
     w.tim2.add(ms.tim2, k);
     if (ms.position > 0U) w.position.add(ms.position, k);
-    // The mode machine's own logic is not separable from its reference sample, so "loops +
-    // reference + CAN work" has no part of its own: the whole 1 ms less NodeStatus bounds it.
-    w.total_without_node_status.add(ms.total() - ms.node_status, k);
-    // A tick that judges no command: the loops, the reference sample and the CAN work, with the
-    // mode machine's per-tick logic and the ESC and board health in (not separable from the
-    // reference sample; so an upper bound of "loops + reference + CAN").
-    // Less the whole mode machine (its reference sample with it): a lower bound of "loops +
-    // reference + CAN work", on the ticks where the machine is measured apart.
+    // The bracket the trace point replaced (kept: report.json keeps its fields). The whole 1 ms
+    // less NodeStatus; on ticks that judge no command that bounds "loops + reference + CAN work"
+    // from above (the machine's decision in); less the whole machine (its reference sample
+    // with it), on split ticks, from below.
     if (ms.split) w.total_without_modes.add(ms.total() - ms.node_status - ms.modes, k);
     if (command.kind == app::CommandKind::kNone) {
       if (ms.total() - ms.node_status > w.total_without_command.value) w.worst_without_command_ms = ms, w.worst_without_command_tick = k;
@@ -540,6 +566,10 @@ bool fly(std::uint32_t overhead) {
   print("total_without_node_status", w.total_without_node_status);
   print("total_without_command", w.total_without_command);
   print("total_without_modes", w.total_without_modes);
+  print("decision", w.decision);
+  print("decision_without_command", w.decision_without_command);
+  print("mode_output", w.mode_output);
+  print("loops_reference_can", w.loops_reference_can);
   print("total", w.total);
   for (std::size_t i = 0; i < app::kCommandKindCount; ++i) {
     const InstructionMaximum& m = w.modes_by_command[i];
@@ -548,6 +578,8 @@ bool fly(std::uint32_t overhead) {
         .u64(m.value).text(" ").u64(m.tick).emit();
   }
   print_millisecond("ft_worst_without_command_ms", w.worst_without_command_tick, w.worst_without_command_ms);
+  print_millisecond("ft_worst_loops_reference_can_ms", w.worst_loops_reference_can_tick, w.worst_loops_reference_can_ms);
+  Line().text("ft_ticks_without_decision ").u64(w.ticks_without_decision).emit();
   const Millisecond& ms = w.worst_ms;
   Line().text("ft_worst_ms tick ").u64(w.worst_ms_tick).text(" split ").u64(ms.split ? 1U : 0U).text(" can_rx_isr ")
       .u64(ms.can_rx_isr).text(" drain ").u64(ms.drain).text(" inputs ").u64(ms.inputs).text(" modes ").u64(ms.modes)

@@ -70,7 +70,8 @@ struct SplitRun {
     in.command = c;
     const auto a = single->tick(in, position_deferred && !single_position_first ? LoopSchedule::kPositionDeferred
                                                                                  : LoopSchedule::kPositionFirst);
-    const FlightModeOutput<T> mode = split->update_modes(in);
+    const CommandResult decided = split->decide_modes(in);
+    const FlightModeOutput<T> mode = split->mode_output(in, decided);
     if (mode.start_flight) {
       split->start_flight();
       flight_tick = 0;

@@ -65,7 +65,10 @@ std::atomic<std::uint32_t> g_position_done_tick{0};
   facts.application_configured = facts.application_configured && g_configured;
   in.health = board_health(facts, esc_status_link().evaluate(now_us));
   in.position_dead_reckoned_us = 0;  // the state over CAN is measured whole, never dead-reckoned
-  g_mode = g_app.get().update_modes(in);
+  FlightApplication<float>& app = g_app.get();
+  const CommandResult decided = app.decide_modes(in);
+  trace_modes_decided();
+  g_mode = app.mode_output(in, decided);
   if (g_mode.acknowledge_boot_faults) acknowledge_boot_faults();
   const bool answered = in.command.kind != CommandKind::kNone;
   if (answered) note_answer(st.status, in.command.kind, g_mode.command_result);

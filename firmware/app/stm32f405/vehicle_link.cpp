@@ -92,4 +92,6 @@ BoardHealthFacts board_health_facts() {
 
 void acknowledge_boot_faults() { acknowledge_boot_faults_on_board(g_flight_status.attitude); }
 
+void trace_modes_decided() {}
+
 }  // namespace fc::app

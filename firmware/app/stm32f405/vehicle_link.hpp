@@ -96,4 +96,11 @@ void acknowledge_boot_faults();
 
 const VehicleLinkCounters& vehicle_link_counters();
 
+/// A trace point of the 1 kHz tick, between the mode machine's decision and its output (the
+/// reference's sample). Empty on the board and in the smoke image (one call and return per
+/// tick); the timing image stamps its instruction counter here, so that the reference's share
+/// of the machine's time is measured, not bracketed (tests/target/emulated_flight_timing.cpp,
+/// docs/target.md "Loops, reference and CAN work, exactly").
+void trace_modes_decided();
+
 }  // namespace fc::app

@@ -143,6 +143,8 @@ BoardHealthFacts board_health_facts() {
 
 void acknowledge_boot_faults() { acknowledge_boot_faults_on_board(g_flight_status.attitude); }
 
+void trace_modes_decided() {}
+
 const SmokeVehicleReport& smoke_vehicle_report() { return g_report; }
 
 }  // namespace fc::app
