@@ -517,6 +517,7 @@ bool fly(std::uint32_t overhead) {
     // less NodeStatus; on ticks that judge no command that bounds "loops + reference + CAN work"
     // from above (the machine's decision in); less the whole machine (its reference sample
     // with it), on split ticks, from below.
+    w.total_without_node_status.add(ms.total() - ms.node_status, k);
     if (ms.split) w.total_without_modes.add(ms.total() - ms.node_status - ms.modes, k);
     if (command.kind == app::CommandKind::kNone) {
       if (ms.total() - ms.node_status > w.total_without_command.value) w.worst_without_command_ms = ms, w.worst_without_command_tick = k;
