@@ -450,6 +450,54 @@ def code_sizes(elf):
     return out
 
 
+def function_instructions(elf, names):
+    """Name -> (instruction count, callees) of each function of `names` (demangled, exact) in
+    the disassembly: every instruction once, literal-pool words left out."""
+    text = subprocess.run(["arm-none-eabi-objdump", "-d", "-C", "--no-show-raw-insn", elf], check=True,
+                          capture_output=True, text=True).stdout
+    out, current = {}, None
+    for line in text.splitlines():
+        m = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
+        if m:
+            current = m.group(1) if m.group(1) in names else None
+            if current is not None:
+                out[current] = [0, set()]
+            continue
+        if current is None or not re.match(r"^\s+[0-9a-f]+:\t", line) or "\t.word" in line or "\t.short" in line:
+            continue
+        out[current][0] += 1
+        m = re.search(r"\tbl?\.?w?\s+[0-9a-f]+ <([^>+]*)>", line)
+        if m and m.group(1) != current:
+            out[current][1].add(m.group(1))
+    return {k: (v[0], sorted(v[1])) for k, v in out.items()}
+
+
+# The flight image's code the timing image stands in for (its stand-ins return a variable or
+# push a frame): counted here from the flight image's disassembly, each function's instructions
+# once. RX: the receive interrupt per entry (one frame per entry is the worst case: at 1 Mbit/s
+# a frame takes at least 47 us, the handler well under 1 us, so no two frames share an entry).
+RX_ISR_FUNCTIONS = ("CAN1_RX0_IRQHandler", "fc::hal::stm32f405::Bxcan1::on_fifo0_interrupt()",
+                    "fc::hal::stm32f405::tick_timer()")
+SEND_FUNCTION = "fc::hal::stm32f405::Bxcan1::try_send(fc::protocol::CanFrame const&)"
+NOW_FUNCTION = "fc::hal::stm32f405::TickTimer::now_us() const"
+TICK_COUNT_FUNCTION = "fc::hal::stm32f405::TickTimer::tick_count() const"
+
+
+def uncounted_static(flight_elf):
+    """The static counts of what the timing image does not run (see RX_ISR_FUNCTIONS)."""
+    f = function_instructions(flight_elf, set(RX_ISR_FUNCTIONS) | {SEND_FUNCTION, NOW_FUNCTION, TICK_COUNT_FUNCTION})
+    rx = sum(f.get(n, (0, []))[0] for n in RX_ISR_FUNCTIONS)
+    rx_callees = sorted({c for n in RX_ISR_FUNCTIONS for c in f.get(n, (0, []))[1]} - set(RX_ISR_FUNCTIONS))
+    return {
+        "rx_isr_insn_per_frame_at_most": rx,
+        "rx_isr_calls_outside": rx_callees,
+        "try_send_insn_at_most": f.get(SEND_FUNCTION, (0, []))[0],
+        "now_us_insn_at_most": f.get(NOW_FUNCTION, (0, []))[0],
+        "tick_count_insn_at_most": f.get(TICK_COUNT_FUNCTION, (0, []))[0],
+        "found": sorted(f),
+    }
+
+
 def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_s=30, same_code=True):
     """The flight image's per-tick work on the emulated M4F (emulated_flight_timing*: the flight
     image's -Os objects driven tick by tick through a scripted mission, docs/target.md "The flight
@@ -505,6 +553,18 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
     # Measured on every tick since the trace point between the machine's decision and its output
     # (trace_modes_decided()): the whole 1 ms less NodeStatus and the decision.
     loops_reference_can = parts.get("loops_reference_can", {}).get("insn_max")
+    # With what the timing image does not run, from the flight image's disassembly: the receive
+    # interrupt for each of the 8 frames in place of the counted ring pushes, the mailbox write
+    # of RawCommand and ArmingStatus (NodeStatus is outside the sum), the tick's now_us() and
+    # the drain's tick_count() (the stand-ins return a variable).
+    static = uncounted_static(flight_elf)
+    frames_per_tick = 8
+    counted_rx = worst_loops_reference_can.get("can_rx_isr")
+    with_uncounted = None
+    if loops_reference_can is not None and counted_rx is not None and static["rx_isr_insn_per_frame_at_most"] > 0:
+        with_uncounted = (loops_reference_can - counted_rx + frames_per_tick * static["rx_isr_insn_per_frame_at_most"]
+                          + 2 * static["try_send_insn_at_most"] + static["now_us_insn_at_most"]
+                          + static["tick_count_insn_at_most"])
     section = {
         "image": "emulated_flight_timing (the flight image's flight_loops_stm32f405 objects, -Os), "
                  "qemu-system-arm -M netduinoplus2 -icount shift=0",
@@ -546,6 +606,21 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
                    "at most: the worst 1 ms less NodeStatus of the ticks that judge no command (the mode machine's "
                    "per-tick logic and the health evaluations in)"},
         "budget_met_loops_reference_can": loops_reference_can is not None and loops_reference_can <= TICK_INSN_LIMIT,
+        "loops_reference_can_with_uncounted_insn": {
+            "at_most": with_uncounted,
+            "measured_part": loops_reference_can, "counted_rx_pushes_replaced": counted_rx,
+            "static_counts": {k: v for k, v in static.items() if k != "found"},
+            "argument": "the worst tick's measured loops + reference + CAN work, its counted ring pushes replaced "
+                        "by 8 receive interrupts (one frame each) of the flight image's handler, plus 2 try_send "
+                        "(RawCommand, ArmingStatus), 1 now_us() and 1 tick_count(); each function's instructions "
+                        "counted once from the flight image's disassembly. That bounds each: try_send, now_us and "
+                        "tick_count have no loop; the handler's frame loop re-runs its 3-instruction head on the "
+                        "way out, fewer than the overrun and ring-full branches a good frame skips, and the poll "
+                        "for the released output mailbox is taken as succeeding at once (RM0090 gives no time; "
+                        "each further poll is 5 instructions). Exception entry and exit are cycles, apart "
+                        "(exception_entry_exit_cycles_bound). Maximum observed plus a static count: not a bound "
+                        "on other missions"},
+        "budget_met_with_uncounted": with_uncounted is not None and with_uncounted <= TICK_INSN_LIMIT,
         "budget_met_without_command": without_command is not None and without_command <= TICK_INSN_LIMIT,
         "code_identity": {"functions_in_both_images": len(common), "differing_beyond_the_stand_ins": differing},
         "exception_entry_exit_cycles_bound": {
@@ -558,8 +633,11 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
         "not_counted": ["exception entry and exit: bounded analytically (exception_entry_exit_cycles_bound), not "
                         "measured",
                         "the CAN receive interrupt's FIFO register reads (netduinoplus2 has no bxCAN): its ring "
-                        "pushes are counted", "the transmit mailbox writes of try_send()",
-                        "TickTimer::now_us()'s masked read (the stand-in returns a variable)"],
+                        "pushes are counted; the handler is counted statically instead "
+                        "(loops_reference_can_with_uncounted_insn)", "the transmit mailbox writes of try_send() "
+                        "(counted statically, as above)",
+                        "TickTimer::now_us()'s and tick_count()'s masked reads (the stand-ins return a variable; "
+                        "counted statically, as above)"],
     }
     frames = run.get("frames", 0)
     entries = run.get("mode_entries", [])
@@ -583,6 +661,12 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
          f"{loops_reference_can} at most, between the bracket's {without_modes} and the whole 1 ms less NodeStatus",
          run.get("ticks_without_decision") == 0 and loops_reference_can is not None and without_modes is not None
          and without_modes <= loops_reference_can <= parts.get("total_without_node_status", {}).get("insn_max", 0)),
+        (f"flight timing: the code the timing image stands in for counted in the flight image: receive interrupt "
+         f"{static['rx_isr_insn_per_frame_at_most']} per frame (calls outside it: {static['rx_isr_calls_outside']}), "
+         f"try_send {static['try_send_insn_at_most']}, now_us {static['now_us_insn_at_most']}, tick_count "
+         f"{static['tick_count_insn_at_most']}",
+         len(static["found"]) == len(RX_ISR_FUNCTIONS) + 3 and not static["rx_isr_calls_outside"]
+         and with_uncounted is not None),
     ]
     if same_code:
         # The entries of both interrupts and the two loops must be among the compared functions
@@ -622,6 +706,12 @@ def report_budget(section, label):
     print(f"BUDGET {label}: loops + reference + CAN work (every tick, less NodeStatus and the mode machine's "
           f"decision) at most {l['measured_max']} instructions (tick {l['at_tick']}, max observed) {verdict} the "
           f"budget of {section['budget_insn']}")
+    u = section["loops_reference_can_with_uncounted_insn"]
+    verdict = "within" if section["budget_met_with_uncounted"] else "EXCEEDS"
+    print(f"BUDGET {label}: the same with the receive interrupt, the mailbox writes and the clock reads the timing "
+          f"image stands in for (counted in the flight image's disassembly) {u['at_most']} instructions {verdict} "
+          f"the budget of {section['budget_insn']}; exception entry and exit at most "
+          f"{section['exception_entry_exit_cycles_bound']['cycles']} cycles on top")
 
 
 def flight_timing_only(args):

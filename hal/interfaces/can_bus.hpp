@@ -38,7 +38,8 @@ concept CanBus = requires(Bus& bus, const Bus& const_bus, const fc::protocol::Ca
   /// Queues `out` for transmission; false (and nothing queued) when no slot is free.
   { bus.try_send(out) } -> std::same_as<bool>;
   /// Takes the oldest received frame and its receive time [us, MonotonicClock]; false
-  /// when none is waiting.
+  /// when none is waiting. The time may be early by up to one tick period (the bxCAN
+  /// driver gives the start of the period the frame arrived in, can_arrival.hpp), never late.
   { bus.try_receive(in, timestamp_us) } -> std::same_as<bool>;
   { const_bus.state() } -> std::same_as<CanBusState>;
   { const_bus.error_counters() } -> std::same_as<CanErrorCounters>;

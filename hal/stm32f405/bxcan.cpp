@@ -1,5 +1,10 @@
 #include "hal/stm32f405/bxcan.hpp"
 
+#include <bit>
+#include <cstring>
+
+#include "hal/stm32f405/can_arrival.hpp"
+
 #include "hal/stm32f405/clock.hpp"
 #include "hal/stm32f405/interrupt_priorities.hpp"
 #include "hal/stm32f405/nvic.hpp"
@@ -79,8 +84,11 @@ std::uint32_t pack(const std::array<std::uint8_t, 8>& d, std::size_t first) {
          (static_cast<std::uint32_t>(d[first + 2]) << 16) | (static_cast<std::uint32_t>(d[first + 3]) << 24);
 }
 
+// RDLR/RDHR hold DATA0 (DATA4) in bits 7:0: the word's little-endian bytes in order. One
+// (unaligned: CanFrame::data sits at offset 6) store instead of four byte extractions.
+static_assert(std::endian::native == std::endian::little);
 void unpack(std::uint32_t word, std::array<std::uint8_t, 8>& d, std::size_t first) {
-  for (std::size_t i = 0; i < 4; ++i) d[first + i] = static_cast<std::uint8_t>(word >> (8U * i));
+  std::memcpy(&d[first], &word, sizeof word);
 }
 
 }  // namespace
@@ -150,12 +158,12 @@ bool Bxcan1::try_send(const fc::protocol::CanFrame& frame) {
 }
 
 bool Bxcan1::try_receive(fc::protocol::CanFrame& frame, std::uint64_t& timestamp_us) {
-  Received r;
-  if (!received_.pop(r)) return false;
-  frame = r.frame;
-  timestamp_us = r.timestamp_us;
+  std::uint32_t arrival_tick = 0;
+  if (!try_receive_stamped(frame, arrival_tick)) return false;
+  timestamp_us = ArrivalClock(tick_timer().tick_count(), TickTimer::kPeriodUs).period_start_us(arrival_tick);
   return true;
 }
+
 
 fc::hal::CanBusState Bxcan1::state() const {
   const std::uint32_t esr = reg32(bxcan::kEsr);
@@ -181,7 +189,7 @@ void Bxcan1::on_fifo0_interrupt() {
     fifo_overruns_.store(fifo_overruns_.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
     reg32(bxcan::kRf0r) = bxcan::kRfrOverrun;  // rc_w1; the other bits ignore a 0
   }
-  const std::uint64_t now_us = tick_timer().now_us();
+  const std::uint32_t arrival_tick = tick_timer().tick_count_low();
   const auto& mailbox = block_at<const bxcan::Mailbox>(bxcan::kRxFifo0Mailbox);
   // At most the FIFO's depth per entry; anything newer keeps the interrupt pending.
   for (int i = 0; i < 3 && (reg32(bxcan::kRf0r) & bxcan::kRfrPendingMask) != 0U; ++i) {
@@ -193,7 +201,7 @@ void Bxcan1::on_fifo0_interrupt() {
     r.frame.dlc = static_cast<std::uint8_t>(dlc > 8U ? 8U : dlc);
     unpack(mailbox.data_low, r.frame.data, 0);
     unpack(mailbox.data_high, r.frame.data, 4);
-    r.timestamp_us = now_us;
+    r.arrival_tick = arrival_tick;
     reg32(bxcan::kRf0r) = bxcan::kRfrRelease;
     // The next frame is in the output mailbox only once RFOM0 has cleared again.
     (void)wait_until([] { return (reg32(bxcan::kRf0r) & bxcan::kRfrRelease) == 0U; }, kReleasePolls);

@@ -89,6 +89,16 @@ class Bxcan1 {
   // CanBus (hal/interfaces/can_bus.hpp).
   bool try_send(const fc::protocol::CanFrame& frame);
   bool try_receive(fc::protocol::CanFrame& frame, std::uint64_t& timestamp_us);
+  /// try_receive() with the interrupt's stamp instead of the time, for a caller that takes
+  /// several frames against one ArrivalClock (can_arrival.hpp); same context. Inline: the
+  /// drain's loop is the ring's pop (the timing image's stand-in drain pops the same way).
+  bool try_receive_stamped(fc::protocol::CanFrame& frame, std::uint32_t& arrival_tick) {
+    Received r;
+    if (!received_.pop(r)) return false;
+    frame = r.frame;
+    arrival_tick = r.arrival_tick;
+    return true;
+  }
   fc::hal::CanBusState state() const;
   fc::hal::CanErrorCounters error_counters() const;
 
@@ -98,7 +108,7 @@ class Bxcan1 {
  private:
   struct Received {
     fc::protocol::CanFrame frame;
-    std::uint64_t timestamp_us = 0;
+    std::uint32_t arrival_tick = 0;  ///< TickTimer::tick_count_low() at the interrupt (can_arrival.hpp)
   };
   fc::SpscRing<Received, kReceiveCapacity> received_{};  // producer: the receive interrupt
   std::atomic<bool> started_{false};

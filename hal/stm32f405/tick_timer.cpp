@@ -87,6 +87,7 @@ void TickTimer::on_update_interrupt() {
     }
     index = tick_count_;
     tick_count_ = index + 1U;
+    tick_count_low_.store(static_cast<std::uint32_t>(index + 1U), std::memory_order_relaxed);
     reg32(tim2::kSr) = ~tim2::kSrUpdate;  // rc_w0: only UIF is cleared
     read_back(tim2::kSr);  // the clear reaches TIM2 before the mask drops and before return
   }

@@ -13,6 +13,7 @@
 // exception, should an RTOS ever be brought in.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 namespace fc::hal::stm32f405 {
@@ -44,6 +45,11 @@ class TickTimer {
   // MonotonicClock (hal/interfaces/monotonic_clock.hpp): ticks * 1000 + CNT.
   std::uint64_t now_us() const;
 
+  /// The low 32 bits of tick_count(): one load from any context, no mask. The CAN receive
+  /// interrupt stamps each frame with it (about 40 instructions less per frame than
+  /// now_us()); can_arrival.hpp turns the stamp back into a time.
+  std::uint32_t tick_count_low() const { return tick_count_low_.load(std::memory_order_relaxed); }
+
   /// Update interrupts that found no update flag (should stay 0).
   std::uint32_t spurious_interrupts() const { return spurious_interrupts_; }
 
@@ -52,6 +58,7 @@ class TickTimer {
 
  private:
   std::uint64_t tick_count_ = 0;  // written only under InterruptMask, read under it
+  std::atomic<std::uint32_t> tick_count_low_{0};  // tick_count_'s low word, written with it
   std::uint32_t spurious_interrupts_ = 0;
 };
 

@@ -11,8 +11,11 @@
 //  - the tick timer's time, its deferred request and busy flag (TickTimer's members), the
 //    watchdog kick;
 //  - the CAN receive interrupt: each frame pushed into a 16-deep SpscRing (the bxCAN driver's
-//    ring type and depth), counted as `can_rx_isr` (the FIFO register reads are not emulated);
-//  - the drain: vehicle_link.cpp's loop (pop, feed_vehicle_frame()) over that ring, at its
+//    ring type and depth) with its tick stamp, counted as `can_rx_isr` (the FIFO register
+//    reads are not emulated: tools/target_report.py counts the driver's handler in the flight
+//    image's disassembly instead, `can_rx_isr_static`);
+//  - the drain: vehicle_link.cpp's loop (one ArrivalClock, then pop, the stamp's time,
+//    feed_vehicle_frame()) over that ring, at its
 //    maximum of kMaxFramesDrainedPerTick = 8 frames every tick (vehicle_link.hpp: the 1 Mbit/s
 //    bus ends at most 8 full frames in 1 ms): one FlightCommand frame (a heartbeat, or the
 //    script's command), one state transfer (3 frames) and the next 4 frames of the four ESCs'
@@ -55,6 +58,7 @@
 #include "firmware/protocol/transfer_id.hpp"
 #include "firmware/protocol/vehicle_state_message.hpp"
 #include "hal/interfaces/tick_source.hpp"
+#include "hal/stm32f405/can_arrival.hpp"
 #include "hal/stm32f405/startup.hpp"
 #include "hal/stm32f405/tick_timer.hpp"
 #include "hal/stm32f405/watchdog.hpp"
@@ -86,7 +90,7 @@ constexpr std::uint64_t kPositionDivider = 5;
 
 struct Received {
   protocol::CanFrame frame{};
-  std::uint64_t timestamp_us = 0;
+  std::uint32_t arrival_tick = 0;  ///< the bxCAN driver's stamp: the tick count's low word
 };
 fc::SpscRing<Received, kRingDepth> g_ring;
 
@@ -136,10 +140,12 @@ namespace fc::app {
 
 void drain_vehicle_link() {
   g_marks.drain_in = InstructionCounter::now();
+  const fc::hal::stm32f405::ArrivalClock arrivals(fc::hal::stm32f405::tick_timer().tick_count(),
+                                                  fc::hal::stm32f405::TickTimer::kPeriodUs);
   Received r;
   std::size_t i = 0;
   for (; i < kDrainMaxFrames && g_ring.pop(r); ++i) {
-    feed_vehicle_frame(r.frame, r.timestamp_us);
+    feed_vehicle_frame(r.frame, arrivals.period_start_us(r.arrival_tick));
     g_marks.after_frame[i] = InstructionCounter::now();  // per kind of frame: world_frames()' order
   }
   if (i == kDrainMaxFrames) ++vehicle_link_counters_for_update().drains_at_limit;
@@ -231,18 +237,19 @@ EscFrameStream g_esc_stream;
 
 /// This tick's 8 frames, in arrival order (encoded here, outside the counted work: the other
 /// nodes' side).
-std::size_t world_frames(const app::FlightCommand<float>& command, std::uint64_t stamp_us, Received (&out)[kDrainMaxFrames]) {
+std::size_t world_frames(const app::FlightCommand<float>& command, std::uint32_t arrival_tick,
+                         Received (&out)[kDrainMaxFrames]) {
   std::size_t n = 0;
   out[n++] = Received{protocol::encode_flight_command(
                           app::to_flight_command_message(command, protocol::kFlightControllerNodeId), g_command_tid,
                           protocol::kGroundStationNodeId),
-                      stamp_us};
+                      arrival_tick};
   g_command_tid = protocol::next_transfer_id(g_command_tid);
   protocol::CanFrame state[kStateFrames]{};
   const std::size_t ns = protocol::encode_vehicle_state(g_vehicle, g_state_tid, protocol::kPlantNodeId, state, kStateFrames);
   g_state_tid = protocol::next_transfer_id(g_state_tid);
-  for (std::size_t i = 0; i < ns; ++i) out[n++] = Received{state[i], stamp_us};
-  while (n < kDrainMaxFrames) out[n++] = Received{g_esc_stream.take(), stamp_us};
+  for (std::size_t i = 0; i < ns; ++i) out[n++] = Received{state[i], arrival_tick};
+  while (n < kDrainMaxFrames) out[n++] = Received{g_esc_stream.take(), arrival_tick};
   return n;
 }
 
@@ -426,7 +433,7 @@ bool fly(std::uint32_t overhead) {
     const bool position_phase = closed_loop && any_position && (k - last_position_tick) % kPositionDivider == 0U;
     const app::FlightCommand<float> command = mission_command(k, position_phase);
     const std::uint64_t stamp_us = k * 1000U;
-    const std::size_t n = world_frames(command, stamp_us, frames);
+    const std::size_t n = world_frames(command, static_cast<std::uint32_t>(k), frames);
 
     Millisecond ms;
     // The receive interrupt's side: each frame into the ring.

@@ -11,6 +11,8 @@
 #include "firmware/protocol/dronecan_id.hpp"
 #include "firmware/protocol/raw_command.hpp"
 #include "firmware/protocol/transfer_id.hpp"
+#include "hal/stm32f405/can_arrival.hpp"
+#include "hal/stm32f405/tick_timer.hpp"
 
 namespace fc::app {
 namespace {
@@ -40,11 +42,12 @@ bool queue_counted(const protocol::CanFrame& frame, std::uint8_t& transfer_id, s
 
 void drain_vehicle_link() {
   auto& can = hal::can1();
+  const hal::ArrivalClock arrivals(hal::tick_timer().tick_count(), hal::TickTimer::kPeriodUs);
   protocol::CanFrame frame;
-  std::uint64_t timestamp_us = 0;
+  std::uint32_t arrival_tick = 0;
   int drained = 0;
-  for (; drained < kMaxFramesDrainedPerTick && can.try_receive(frame, timestamp_us); ++drained) {
-    feed_vehicle_frame(frame, timestamp_us);
+  for (; drained < kMaxFramesDrainedPerTick && can.try_receive_stamped(frame, arrival_tick); ++drained) {
+    feed_vehicle_frame(frame, arrivals.period_start_us(arrival_tick));
   }
   VehicleLinkCounters& counters = vehicle_link_counters_for_update();
   if (drained == kMaxFramesDrainedPerTick) ++counters.drains_at_limit;
