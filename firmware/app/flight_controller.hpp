@@ -164,6 +164,14 @@ class FlightController {
   const FlightControllerConfig<T>& config() const { return config_; }
 
  private:
+  /// The body of tick() and tick_position_deferred(): `Schedule` says whether a position tick's
+  /// position loop runs before or after the attitude loop. Forced inline, so each of the two
+  /// stays the out-of-line function holding its whole tick, as before (tools/target roots its
+  /// stack-usage and floating-point checks at tick()); a member template, so the class's
+  /// explicit instantiations do not emit a third copy.
+  template <LoopSchedule Schedule>
+  [[gnu::always_inline]] inline RotorCommand<T> scheduled_tick(const VehicleState<T>& state,
+                                                               const PositionReference<T>& reference);
   Vec3<T> position_disturbance_accel() const;
 
   FlightControllerConfig<T> config_{};

@@ -177,21 +177,19 @@ void FlightController<T>::reset() {
 
 template <typename T>
 RotorCommand<T> FlightController<T>::tick(const VehicleState<T>& state, const PositionReference<T>& reference) {
-  const std::uint64_t k = tick_count_++;
-  status_.tick_count = tick_count_;
-  if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
-    prepare_position_state(state, nullptr);
-    return attitude_tick(k, state, reference.yaw_rad);
-  }
-  VehicleState<T> position_state = state;
-  prepare_position_state(state, &position_state);
-  position_tick(k, position_state, reference);
-  return attitude_tick(k, state, reference.yaw_rad);
+  return scheduled_tick<LoopSchedule::kPositionFirst>(state, reference);
 }
 
 template <typename T>
 RotorCommand<T> FlightController<T>::tick_position_deferred(const VehicleState<T>& state,
                                                             const PositionReference<T>& reference) {
+  return scheduled_tick<LoopSchedule::kPositionDeferred>(state, reference);
+}
+
+template <typename T>
+template <LoopSchedule Schedule>
+inline RotorCommand<T> FlightController<T>::scheduled_tick(const VehicleState<T>& state,
+                                                           const PositionReference<T>& reference) {
   const std::uint64_t k = tick_count_++;
   status_.tick_count = tick_count_;
   if (k % static_cast<std::uint64_t>(config_.position_divider) != 0) {
@@ -200,9 +198,14 @@ RotorCommand<T> FlightController<T>::tick_position_deferred(const VehicleState<T
   }
   VehicleState<T> position_state = state;
   prepare_position_state(state, &position_state);
-  const RotorCommand<T> command = attitude_tick(k, state, reference.yaw_rad);
-  position_tick(k, position_state, reference);
-  return command;
+  if constexpr (Schedule == LoopSchedule::kPositionFirst) {
+    position_tick(k, position_state, reference);
+    return attitude_tick(k, state, reference.yaw_rad);
+  } else {
+    const RotorCommand<T> command = attitude_tick(k, state, reference.yaw_rad);
+    position_tick(k, position_state, reference);
+    return command;
+  }
 }
 
 template <typename T>
