@@ -2,6 +2,7 @@
 
 #include "hal/stm32f405/registers/mmio.hpp"
 #include "hal/stm32f405/registers/nvic.hpp"
+#include "hal/stm32f405/system_reset_request.hpp"
 
 extern "C" {
 // The linker script's symbols: the GNU toolchain's names, not ours to choose (startup.cpp).
@@ -90,12 +91,7 @@ extern "C" void fc_fault_record_and_reset(const std::uint32_t* frame, std::uint3
   r.fault_resets = previous + 1U;
   r.magic = kFaultPending;
   r.magic_complement = ~kFaultPending;
-  // Every store must reach SRAM before the reset request (PM0214 4.4.4 recommends DSB).
-  asm volatile("dsb" ::: "memory");
-  reg32(scb::kAircr) = scb::kAircrVectKey | (reg32(scb::kAircr) & scb::kAircrPrigroupMask) | scb::kAircrSysResetReq;
-  asm volatile("dsb" ::: "memory");
-  for (;;) {
-  }
+  request_system_reset();  // every store above reaches SRAM before the reset request
 }
 
 // The naked entries: r0 = frame, r1 = EXC_RETURN, r2 = kind; SP onto the fault stack

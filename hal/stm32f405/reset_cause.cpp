@@ -1,8 +1,8 @@
 #include "hal/stm32f405/reset_cause.hpp"
 
 #include "hal/stm32f405/registers/mmio.hpp"
-#include "hal/stm32f405/registers/nvic.hpp"
 #include "hal/stm32f405/registers/rcc.hpp"
+#include "hal/stm32f405/system_reset_request.hpp"
 #include "hal/stm32f405/watchdog_reset_latch.hpp"
 
 namespace fc::hal::stm32f405 {
@@ -27,12 +27,6 @@ ResetCause take_reset_cause() {
 
 void acknowledge_watchdog_resets() { acknowledge_latch(g_watchdog_latch); }
 
-void system_reset() {
-  asm volatile("dsb" ::: "memory");  // the latches' stores reach SRAM first
-  reg32(scb::kAircr) = scb::kAircrVectKey | (reg32(scb::kAircr) & scb::kAircrPrigroupMask) | scb::kAircrSysResetReq;
-  asm volatile("dsb" ::: "memory");
-  for (;;) {
-  }
-}
+void system_reset() { request_system_reset(); }  // the latches' stores reach SRAM first
 
 }  // namespace fc::hal::stm32f405
