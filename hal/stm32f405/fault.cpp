@@ -8,7 +8,8 @@ extern "C" {
 // The linker script's symbols: the GNU toolchain's names, not ours to choose (startup.cpp).
 extern std::uint32_t __stack_limit, __stack_top;  // NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp)
 
-// 256 bytes are ample for the recorder (a leaf that copies words and writes AIRCR).
+// 256 bytes are ample for the recorder: 8 bytes of frame (-fstack-usage), one call to the frameless
+// counter_valid(), then it copies words and writes AIRCR (request_system_reset(), inlined).
 // Referenced from the naked entry by name, hence C linkage.
 __attribute__((used, aligned(8))) std::uint32_t fc_fault_stack[64];
 
