@@ -22,10 +22,8 @@ namespace {
 
 __attribute__((section(".noinit"))) FaultRecord g_record;
 
-bool counter_valid() {
-  return (g_record.magic == kFaultPending || g_record.magic == kFaultTaken) &&
-         g_record.magic_complement == ~g_record.magic;
-}
+FaultRecordState record_state() { return fault_record_state(g_record.magic, g_record.magic_complement); }
+bool counter_valid() { return record_state() != FaultRecordState::kGarbage; }
 
 /// The eight stacked words must lie inside the main stack (the only stack: no PSP is
 /// set up), and the hardware must not have failed to stack them.
@@ -51,7 +49,10 @@ bool read_fault_record(FaultRecord& out) {
     g_record.magic_complement = ~kFaultTaken;
     return false;
   }
-  if (g_record.magic != kFaultPending) return false;
+  if (record_state() != FaultRecordState::kPending) {
+    g_record.magic_complement = ~kFaultTaken;  // completes an acknowledge a reset interrupted
+    return false;
+  }
   out = g_record;
   return true;
 }

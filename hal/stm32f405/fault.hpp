@@ -13,6 +13,8 @@
 
 #include <cstdint>
 
+#include "hal/stm32f405/fault_record_state.hpp"
+
 namespace fc::hal::stm32f405 {
 
 enum class FaultKind : std::uint32_t { kHardFault = 3, kMemManage = 4, kBusFault = 5, kUsageFault = 6 };  ///< exception numbers
@@ -28,8 +30,6 @@ struct FaultRecord {
   std::uint32_t fault_resets;  ///< faults recorded since the record was last garbage (power-up)
 };
 
-inline constexpr std::uint32_t kFaultPending = 0xFA017EC0U;
-inline constexpr std::uint32_t kFaultTaken = 0xFA017EC1U;
 
 /// UsageFault and BusFault as their own exceptions (not escalated to HardFault), and
 /// integer division by zero trapped (CCR.DIV_0_TRP) instead of silently giving 0.

@@ -84,6 +84,7 @@ add_executable(flight_mode_tests
   trajectory_admission_branches_test.cpp
   watchdog_reset_latch_test.cpp
   can_arrival_test.cpp
+  fault_record_state_test.cpp
 )
 target_link_libraries(flight_mode_tests PRIVATE fc_core GTest::gtest_main fc_warnings)
 target_include_directories(flight_mode_tests PRIVATE ${PROJECT_SOURCE_DIR})
