@@ -39,6 +39,21 @@ class SpscRing {
     return true;
   }
 
+  /// Producer side, in place: fill(slot) writes every field of the free slot, which is then
+  /// published (no copy through a temporary: the CAN receive interrupt's frames). False (and
+  /// dropped() + 1, fill not called) when the ring is full.
+  template <typename Fill>
+  bool push_with(const Fill& fill) {
+    const std::uint32_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_.load(std::memory_order_acquire) >= Capacity) {
+      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
+      return false;
+    }
+    fill(slots_[head & kMask]);
+    head_.store(head + 1U, std::memory_order_release);
+    return true;
+  }
+
   /// Consumer side. False when the ring is empty.
   bool pop(V& out) {
     const std::uint32_t tail = tail_.load(std::memory_order_relaxed);

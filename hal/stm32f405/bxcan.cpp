@@ -193,19 +193,21 @@ void Bxcan1::on_fifo0_interrupt() {
   const auto& mailbox = block_at<const bxcan::Mailbox>(bxcan::kRxFifo0Mailbox);
   // At most the FIFO's depth per entry; anything newer keeps the interrupt pending.
   for (int i = 0; i < 3 && (reg32(bxcan::kRf0r) & bxcan::kRfrPendingMask) != 0U; ++i) {
-    Received r{};
-    const std::uint32_t identifier = mailbox.identifier;
-    r.frame.extended = (identifier & bxcan::kIdExtended) != 0U;
-    r.frame.id = r.frame.extended ? identifier >> bxcan::kIdExtendedShift : identifier >> bxcan::kIdStandardShift;
-    const std::uint32_t dlc = mailbox.length_time & bxcan::kDlcMask;
-    r.frame.dlc = static_cast<std::uint8_t>(dlc > 8U ? 8U : dlc);
-    unpack(mailbox.data_low, r.frame.data, 0);
-    unpack(mailbox.data_high, r.frame.data, 4);
-    r.arrival_tick = arrival_tick;
+    // Straight into the ring's slot (every field); a full ring counts the frame in dropped().
+    (void)received_.push_with([&mailbox, arrival_tick](Received& r) {
+      const std::uint32_t identifier = mailbox.identifier;
+      r.frame.extended = (identifier & bxcan::kIdExtended) != 0U;
+      r.frame.id = r.frame.extended ? identifier >> bxcan::kIdExtendedShift : identifier >> bxcan::kIdStandardShift;
+      const std::uint32_t dlc = mailbox.length_time & bxcan::kDlcMask;
+      r.frame.dlc = static_cast<std::uint8_t>(dlc > 8U ? 8U : dlc);
+      unpack(mailbox.data_low, r.frame.data, 0);
+      unpack(mailbox.data_high, r.frame.data, 4);
+      r.arrival_tick = arrival_tick;
+    });
+    // Released after the copy (or the refusal): the next frame is in the output mailbox only
+    // once RFOM0 has cleared again.
     reg32(bxcan::kRf0r) = bxcan::kRfrRelease;
-    // The next frame is in the output mailbox only once RFOM0 has cleared again.
     (void)wait_until([] { return (reg32(bxcan::kRf0r) & bxcan::kRfrRelease) == 0U; }, kReleasePolls);
-    (void)received_.push(r);  // a full ring counts the frame in dropped()
   }
 }
 

@@ -140,5 +140,28 @@ TEST(Handoff, SpscRingIsFifoAndCountsOverflowAcrossIndexWrap) {
   EXPECT_FALSE(ring.pop(out));
 }
 
+TEST(Handoff, SpscRingPushInPlaceFillsTheSlotOrRefusesWithoutCallingFill) {
+  fc::SpscRing<int, 4> ring;
+  int calls = 0;
+  int out = 0;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(ring.push_with([&](int& slot) {
+      ++calls;
+      slot = 10 + i;
+    }));
+  }
+  EXPECT_FALSE(ring.push_with([&](int& slot) {
+    ++calls;
+    slot = 99;
+  }));
+  EXPECT_EQ(calls, 4);  // a full ring does not hand out a slot the consumer may be reading
+  EXPECT_EQ(ring.dropped(), 1U);
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(ring.pop(out));
+    EXPECT_EQ(out, 10 + i);
+  }
+  EXPECT_FALSE(ring.pop(out));
+}
+
 }  // namespace
 }  // namespace fc::app
