@@ -35,7 +35,10 @@ class ArrivalClock {
     const std::uint32_t ticks_since = static_cast<std::uint32_t>(ticks_now_) - arrival_tick_low;
     // Every frame of a drain that runs each tick (the ring holds 16): a 32-bit product
     // (written as the 64-bit one, GCC redoes the 64-bit multiply for each frame: +17).
-    if (ticks_since <= short_wait_ticks_) return now_start_us_ - ticks_since * period_us_;
+    if (ticks_since <= short_wait_ticks_) {
+      const std::uint32_t back_us = ticks_since * period_us_;  // fits: ticks_since <= short_wait_ticks_
+      return now_start_us_ - back_us;
+    }
     return (ticks_now_ - ticks_since) * period_us_;
   }
 
