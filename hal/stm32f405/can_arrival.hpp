@@ -6,10 +6,14 @@
 // The 1 kHz side takes the frame within a few ticks; it widens the stamp against its own
 // 64-bit count, read once per drain, and gives the frame the start of the tick period it
 // arrived in: never later than the arrival, at most one period earlier (plus TIM2's entry
-// latency, for a frame that came between CNT's wrap and the tick's count). Every consumer
-// compares ages with timeouts of 20 ms or more (state, link, ESC and transfer timeouts), so a
-// frame looks at most about 1 ms older than it is, never younger (docs/target.md "The
-// receive interrupt").
+// latency, for a frame that came between CNT's wrap and the tick's count): a frame looks at
+// most about 1 ms older than it is, never younger. The state freshness (50 ms), the link
+// (1 s), the ESC status (500 ms) and the transfer-ID timeouts (16 ms, 1 s) move by that
+// much. The state transfer's 1 ms reassembly timeout (`> 1000 us` between its first and
+// latest frame) now drops a transfer whose frames are stamped two ticks apart and keeps one
+// stamped a tick apart: it acts somewhere between 1 and 2 ms of true span instead of at 1 ms;
+// a transfer kept is still whole (same transfer ID, toggles, CRC), only up to 1 ms older
+// (docs/target.md "The receive interrupt").
 #pragma once
 
 #include <cstdint>
