@@ -605,7 +605,9 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
                    "mode machine (its reference sample with it), over the ticks where the machine is measured apart; "
                    "at most: the worst 1 ms less NodeStatus of the ticks that judge no command (the mode machine's "
                    "per-tick logic and the health evaluations in)"},
-        "budget_met_loops_reference_can": loops_reference_can is not None and loops_reference_can <= TICK_INSN_LIMIT,
+        # The timing image's part alone: not the budget's verdict (budget_met_loops_reference_can is).
+        "within_budget_timing_image_part_only": loops_reference_can is not None
+        and loops_reference_can <= TICK_INSN_LIMIT,
         "loops_reference_can_with_uncounted_insn": {
             "at_most": with_uncounted,
             "measured_part": loops_reference_can, "counted_rx_pushes_replaced": counted_rx,
@@ -620,7 +622,8 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
                         "each further poll is 5 instructions). Exception entry and exit are cycles, apart "
                         "(exception_entry_exit_cycles_bound). Maximum observed plus a static count: not a bound "
                         "on other missions"},
-        "budget_met_with_uncounted": with_uncounted is not None and with_uncounted <= TICK_INSN_LIMIT,
+        # The budget: loops + reference + CAN work as the board runs them.
+        "budget_met_loops_reference_can": with_uncounted is not None and with_uncounted <= TICK_INSN_LIMIT,
         "budget_met_without_command": without_command is not None and without_command <= TICK_INSN_LIMIT,
         "code_identity": {"functions_in_both_images": len(common), "differing_beyond_the_stand_ins": differing},
         "exception_entry_exit_cycles_bound": {
@@ -702,12 +705,11 @@ def report_budget(section, label):
           f"{section['budget_insn']}; loops + reference + CAN work at least "
           f"{section['loops_reference_can_insn']['at_least']} (less the whole mode machine)")
     l = section["loops_reference_can_insn"]
-    verdict = "within" if section["budget_met_loops_reference_can"] else "EXCEEDS"
-    print(f"BUDGET {label}: loops + reference + CAN work (every tick, less NodeStatus and the mode machine's "
-          f"decision) at most {l['measured_max']} instructions (tick {l['at_tick']}, max observed) {verdict} the "
-          f"budget of {section['budget_insn']}")
+    print(f"BUDGET {label}: loops + reference + CAN work as the timing image runs them (every tick, less NodeStatus "
+          f"and the mode machine's decision) at most {l['measured_max']} instructions (tick {l['at_tick']}, max "
+          f"observed); not the verdict: the board runs more, next line")
     u = section["loops_reference_can_with_uncounted_insn"]
-    verdict = "within" if section["budget_met_with_uncounted"] else "EXCEEDS"
+    verdict = "within" if section["budget_met_loops_reference_can"] else "EXCEEDS"
     print(f"BUDGET {label}: the same with the receive interrupt, the mailbox writes and the clock reads the timing "
           f"image stands in for (counted in the flight image's disassembly) {u['at_most']} instructions {verdict} "
           f"the budget of {section['budget_insn']}; exception entry and exit at most "
