@@ -9,11 +9,11 @@
 //
 //   The split schedule (the STM32F405 image: attitude side in a 1 kHz interrupt, position loop
 //   deferred to a lower-priority one, firmware/app/stm32f405/flight_loops.cpp):
-//     1 kHz: decide_modes(inputs), mode_output(inputs, decided) -> start_flight() when the output says start_flight (the
-//            caller first lets a running position_tick() finish) -> on every closed-loop
-//            tick prepare_position_input(), which on every position_divider-th one fills the
-//            PositionInput to hand to the position side -> attitude_tick(flight tick, state,
-//            output);
+//     1 kHz: decide_modes(inputs), then mode_output(inputs, decided) -> start_flight() when
+//            the output says start_flight (the caller first lets a running position_tick()
+//            finish) -> on every closed-loop tick prepare_position_input(), which on every
+//            position_divider-th one fills the PositionInput to hand to the position side ->
+//            attitude_tick(flight tick, state, output);
 //     deferred: position_tick(input.flight_tick, input.state, input.reference).
 //   On one thread, with position_tick() run before attitude_tick() on a position tick, the
 //   pieces give tick(kPositionFirst)'s rotor commands bit for bit; run after it, as the image's

@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "hal/stm32f405/can_arrival.hpp"
-
 #include "hal/stm32f405/clock.hpp"
 #include "hal/stm32f405/interrupt_priorities.hpp"
 #include "hal/stm32f405/nvic.hpp"
@@ -163,7 +162,6 @@ bool Bxcan1::try_receive(fc::protocol::CanFrame& frame, std::uint64_t& timestamp
   timestamp_us = ArrivalClock(tick_timer().tick_count(), TickTimer::kPeriodUs).period_start_us(arrival_tick);
   return true;
 }
-
 
 fc::hal::CanBusState Bxcan1::state() const {
   const std::uint32_t esr = reg32(bxcan::kEsr);
