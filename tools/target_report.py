@@ -15,6 +15,8 @@ import struct
 import subprocess
 import sys
 
+import fpu_free_check  # tools/: the disassembly reader and call classifier
+
 # Budgets of the microcontroller issue.
 FLASH_LIMIT_BYTES = 64 * 1024
 RAM_LIMIT_BYTES = 16 * 1024
@@ -450,51 +452,41 @@ def code_sizes(elf):
     return out
 
 
-def function_instructions(elf, names):
-    """Name -> (instruction count, callees) of each function of `names` (demangled, exact) in
-    the disassembly: every instruction once, literal-pool words left out."""
-    text = subprocess.run(["arm-none-eabi-objdump", "-d", "-C", "--no-show-raw-insn", elf], check=True,
-                          capture_output=True, text=True).stdout
-    out, current = {}, None
-    for line in text.splitlines():
-        m = re.match(r"^[0-9a-f]+ <(.*)>:$", line)
-        if m:
-            current = m.group(1) if m.group(1) in names else None
-            if current is not None:
-                out[current] = [0, set()]
-            continue
-        if current is None or not re.match(r"^\s+[0-9a-f]+:\t", line) or "\t.word" in line or "\t.short" in line:
-            continue
-        out[current][0] += 1
-        m = re.search(r"\tbl?\.?w?\s+[0-9a-f]+ <([^>+]*)>", line)
-        if m and m.group(1) != current:
-            out[current][1].add(m.group(1))
-    return {k: (v[0], sorted(v[1])) for k, v in out.items()}
-
-
 # The flight image's code the timing image stands in for (its stand-ins return a variable or
-# push a frame): counted here from the flight image's disassembly, each function's instructions
-# once. RX: the receive interrupt per entry (one frame per entry is the worst case: at 1 Mbit/s
-# a frame takes at least 47 us, the handler well under 1 us, so no two frames share an entry).
-RX_ISR_FUNCTIONS = ("CAN1_RX0_IRQHandler", "fc::hal::stm32f405::Bxcan1::on_fifo0_interrupt()",
-                    "fc::hal::stm32f405::tick_timer()")
-SEND_FUNCTION = "fc::hal::stm32f405::Bxcan1::try_send(fc::protocol::CanFrame const&)"
-NOW_FUNCTION = "fc::hal::stm32f405::TickTimer::now_us() const"
-TICK_COUNT_FUNCTION = "fc::hal::stm32f405::TickTimer::tick_count() const"
+# push a frame): counted here from the flight image's disassembly (fpu_free_check's reader and
+# call classifier), each function's instructions once, literal pools left out. RX: the receive
+# interrupt per entry (one frame per entry is the worst case: at 1 Mbit/s a frame takes at
+# least 47 us, the handler well under 1 us, so no two frames share an entry). Mangled names,
+# as objdump prints them without -C.
+RX_ISR_FUNCTIONS = ("CAN1_RX0_IRQHandler", "_ZN2fc3hal9stm32f4056Bxcan118on_fifo0_interruptEv",
+                    "_ZN2fc3hal9stm32f40510tick_timerEv")
+SEND_FUNCTION = "_ZN2fc3hal9stm32f4056Bxcan18try_sendERKNS_8protocol8CanFrameE"
+NOW_FUNCTION = "_ZNK2fc3hal9stm32f4059TickTimer6now_usEv"
+TICK_COUNT_FUNCTION = "_ZNK2fc3hal9stm32f4059TickTimer10tick_countEv"
 
 
 def uncounted_static(flight_elf):
-    """The static counts of what the timing image does not run (see RX_ISR_FUNCTIONS)."""
-    f = function_instructions(flight_elf, set(RX_ISR_FUNCTIONS) | {SEND_FUNCTION, NOW_FUNCTION, TICK_COUNT_FUNCTION})
-    rx = sum(f.get(n, (0, []))[0] for n in RX_ISR_FUNCTIONS)
-    rx_callees = sorted({c for n in RX_ISR_FUNCTIONS for c in f.get(n, (0, []))[1]} - set(RX_ISR_FUNCTIONS))
+    """The static counts of what the timing image does not run (see RX_ISR_FUNCTIONS), and
+    what would void them: a call out of the receive handler, a computed branch in any."""
+    functions = fpu_free_check.read_functions(flight_elf, "arm-none-eabi-")
+    counts, callees, computed = {}, set(), []
+    for name in RX_ISR_FUNCTIONS + (SEND_FUNCTION, NOW_FUNCTION, TICK_COUNT_FUNCTION):
+        if name not in functions:
+            continue
+        insns = functions[name]
+        counts[name] = sum(1 for _, mnemonic, _ in insns if mnemonic not in fpu_free_check.DATA)
+        calls, _, branches = fpu_free_check.classify(name, insns)
+        if name in RX_ISR_FUNCTIONS:
+            callees |= calls
+        computed += branches
     return {
-        "rx_isr_insn_per_frame_at_most": rx,
-        "rx_isr_calls_outside": rx_callees,
-        "try_send_insn_at_most": f.get(SEND_FUNCTION, (0, []))[0],
-        "now_us_insn_at_most": f.get(NOW_FUNCTION, (0, []))[0],
-        "tick_count_insn_at_most": f.get(TICK_COUNT_FUNCTION, (0, []))[0],
-        "found": sorted(f),
+        "rx_isr_insn_per_frame_at_most": sum(counts.get(n, 0) for n in RX_ISR_FUNCTIONS),
+        "rx_isr_calls_outside": sorted(callees - set(RX_ISR_FUNCTIONS)),
+        "computed_branches": computed,
+        "try_send_insn_at_most": counts.get(SEND_FUNCTION, 0),
+        "now_us_insn_at_most": counts.get(NOW_FUNCTION, 0),
+        "tick_count_insn_at_most": counts.get(TICK_COUNT_FUNCTION, 0),
+        "found": sorted(counts),
     }
 
 
@@ -665,10 +657,12 @@ def flight_timing_section(log_path, timing_elf, flight_elf, lemniscate_s, helix_
          run.get("ticks_without_decision") == 0 and loops_reference_can is not None and without_modes is not None
          and without_modes <= loops_reference_can <= parts.get("total_without_node_status", {}).get("insn_max", 0)),
         (f"flight timing: the code the timing image stands in for counted in the flight image: receive interrupt "
-         f"{static['rx_isr_insn_per_frame_at_most']} per frame (calls outside it: {static['rx_isr_calls_outside']}), "
+         f"{static['rx_isr_insn_per_frame_at_most']} per frame (calls outside it: {static['rx_isr_calls_outside']}; "
+         f"computed branches: {static['computed_branches']}), "
          f"try_send {static['try_send_insn_at_most']}, now_us {static['now_us_insn_at_most']}, tick_count "
          f"{static['tick_count_insn_at_most']}",
          len(static["found"]) == len(RX_ISR_FUNCTIONS) + 3 and not static["rx_isr_calls_outside"]
+         and not static["computed_branches"]
          and with_uncounted is not None),
     ]
     if same_code:
