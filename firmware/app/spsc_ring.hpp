@@ -29,14 +29,7 @@ class SpscRing {
 
   /// Producer side. False (and dropped() + 1) when the ring is full.
   bool push(const V& value) {
-    const std::uint32_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) >= Capacity) {
-      dropped_.store(dropped_.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
-      return false;
-    }
-    slots_[head & kMask] = value;
-    head_.store(head + 1U, std::memory_order_release);
-    return true;
+    return push_with([&value](V& slot) { slot = value; });
   }
 
   /// Producer side, in place: fill(slot) writes every field of the free slot, which is then
